@@ -1,0 +1,45 @@
+# packFoam: random sphere packings, LBM and OpenFOAM permeability.
+cmake_minimum_required(VERSION 3.22)
+project(packFoam VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(PACKFOAM_NATIVE "Optimise for the building machine (-march=native)" ON)
+option(PACKFOAM_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(PACKFOAM_BUILD_BENCH "Build the benchmarks" ON)
+
+# Every executable lands in build/bin, as the tutorials expect.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+find_package(OpenMP REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+add_library(packfoam_warnings INTERFACE)
+target_compile_options(packfoam_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+  # GCC 12 reports false -Wrestrict positives inside libstdc++ string code (GCC bug 105329).
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
+add_library(packfoam_native INTERFACE)
+if(PACKFOAM_NATIVE)
+  target_compile_options(packfoam_native INTERFACE -march=native)
+endif()
+
+add_subdirectory(core)
+add_subdirectory(generator)
+
+if(PACKFOAM_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(PACKFOAM_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+add_subdirectory(tutorials)

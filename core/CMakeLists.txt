@@ -1,0 +1,15 @@
+# packfoam::core — the shared vocabulary: Packing, Dictionary, atomic files, JSON, logging, CLI.
+add_library(packfoam_core
+  src/AppArgs.cpp
+  src/AtomicFile.cpp
+  src/Dictionary.cpp
+  src/Json.cpp
+  src/Log.cpp
+  src/Packing.cpp
+)
+add_library(packfoam::core ALIAS packfoam_core)
+target_include_directories(packfoam_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(packfoam_core
+  PUBLIC nlohmann_json::nlohmann_json CLI11::CLI11
+  PRIVATE packfoam_warnings)
+target_compile_definitions(packfoam_core PUBLIC PACKFOAM_VERSION="${PROJECT_VERSION}")

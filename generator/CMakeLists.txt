@@ -1,0 +1,12 @@
+# packfoam::generator — size and position densities, the paper's compactness + filtering,
+# densification, overlap checks, statistics and the packing report; app packSpheres.
+file(GLOB generator_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(packfoam_generator ${generator_sources})
+add_library(packfoam::generator ALIAS packfoam_generator)
+target_include_directories(packfoam_generator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(packfoam_generator
+  PUBLIC packfoam::core Boost::headers OpenMP::OpenMP_CXX
+  PRIVATE packfoam_warnings packfoam_native)
+
+add_executable(packSpheres apps/packSpheres.cpp)
+target_link_libraries(packSpheres PRIVATE packfoam::generator packfoam_warnings)

@@ -1,0 +1,26 @@
+# Tests mirror the modules: tests/<module>/<Type>Test.cpp tests <module>/src/<Type>.cpp.
+# Each file is its own executable so that one crash cannot hide the others' results.
+# Labels: unit (default), validation (physics against exact results), foam (needs OpenFOAM).
+include(GoogleTest)
+
+# packfoam_add_tests(<folder> LIBS <targets...> [LABEL <label>])
+function(packfoam_add_tests folder)
+  cmake_parse_arguments(ARG "" "LABEL" "LIBS" ${ARGN})
+  if(NOT ARG_LABEL)
+    set(ARG_LABEL unit)
+  endif()
+  file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*Test.cpp)
+  foreach(source ${test_sources})
+    get_filename_component(name ${source} NAME_WE)
+    add_executable(${name} ${source})
+    target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main GTest::gmock packfoam_warnings)
+    target_compile_definitions(${name} PRIVATE
+      PACKFOAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PACKFOAM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+    set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+    gtest_discover_tests(${name} PROPERTIES LABELS ${ARG_LABEL} DISCOVERY_TIMEOUT 60)
+  endforeach()
+endfunction()
+
+packfoam_add_tests(core LIBS packfoam::core)
+packfoam_add_tests(generator LIBS packfoam::generator)
+packfoam_add_tests(generator/validation LIBS packfoam::generator LABEL validation)

@@ -1,0 +1,112 @@
+// Tests of core/src/Dictionary.cpp: syntax, typed access and every error path.
+#include "packfoam/core/Dictionary.hpp"
+#include "packfoam/core/Error.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+using namespace packfoam;
+using ::testing::HasSubstr;
+
+namespace {
+Dictionary parse(const std::string& text) { return Dictionary::parse(text, "packDict"); }
+
+std::string errorOf(const std::function<void()>& f)
+{
+    try {
+        f();
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    return "no error";
+}
+} // namespace
+
+TEST(Dictionary, ReadsScalarsWordsStringsListsAndSubDictionaries)
+{
+    const auto d = parse(R"(
+FoamFile { version 2.0; format ascii; class dictionary; object packDict; }
+scale 1e-3;   // millimetres
+method compactFilter;
+packing "constant/packing.csv";
+domain (4.5 4.5 4.5);
+/* a block
+   comment */
+radius { distribution uniform; min 0.15; max 0.25; }
+table ((0.1 1) (0.2 3));
+)");
+    EXPECT_DOUBLE_EQ(d.getScalar("scale"), 1e-3);
+    EXPECT_EQ(d.getWord("method"), "compactFilter");
+    EXPECT_EQ(d.getWord("packing"), "constant/packing.csv");
+    EXPECT_EQ(d.getScalarList("domain", 3), (std::vector<double>{4.5, 4.5, 4.5}));
+    EXPECT_TRUE(d.isDict("radius"));
+    EXPECT_DOUBLE_EQ(d.subDict("radius").getScalar("max"), 0.25);
+    const auto t = d.getTable("table", 2);
+    ASSERT_EQ(t.size(), 2u);
+    EXPECT_DOUBLE_EQ(t[1][1], 3);
+    EXPECT_FALSE(d.found("FoamFile"));
+    EXPECT_EQ(d.keys().front(), "scale");
+}
+
+TEST(Dictionary, DefaultsChoicesAndBooleans)
+{
+    const auto d = parse("flag yes; other off; sides wall;");
+    EXPECT_TRUE(d.getBool("flag"));
+    EXPECT_FALSE(d.getBool("other"));
+    EXPECT_TRUE(d.getBoolOr("absent", true));
+    EXPECT_DOUBLE_EQ(d.getScalarOr("absent", 2.5), 2.5);
+    EXPECT_EQ(d.getChoice("sides", {"wall", "periodic"}), "wall");
+    EXPECT_EQ(d.getChoice("drive", {"pressure", "bodyForce"}, "pressure"), "pressure");
+}
+
+TEST(Dictionary, SubstitutesVariablesAndLaterEntriesWin)
+{
+    const auto d = parse("r 0.2; inner { a $r; } a 1; a 2;");
+    EXPECT_DOUBLE_EQ(d.subDict("inner").getScalar("a"), 0.2);
+    EXPECT_DOUBLE_EQ(d.getScalar("a"), 2);
+    EXPECT_THAT(errorOf([] { parse("a $nothing;"); }), HasSubstr("$nothing is not defined"));
+}
+
+TEST(Dictionary, IncludesFilesRelativeToTheIncludingFile)
+{
+    const auto dir = std::filesystem::temp_directory_path() / "packfoamDictInclude";
+    std::filesystem::create_directories(dir);
+    std::ofstream(dir / "common") << "seed 7;\n";
+    std::ofstream(dir / "main") << "#include \"common\"\nvalue $seed;\n";
+    const auto d = Dictionary::readFile(dir / "main");
+    EXPECT_EQ(d.getInt("value"), 7);
+    std::filesystem::remove_all(dir);
+}
+
+TEST(Dictionary, ErrorsNameFileLineKeyFoundAndAllowed)
+{
+    EXPECT_THAT(errorOf([] { parse("a 1;\nvolumeFraction abc;").getScalar("volumeFraction"); }),
+                HasSubstr("packDict:2: volumeFraction expected a number, found word 'abc'"));
+    EXPECT_THAT(errorOf([] { parse("\nvolumeFraction 1.2;").getScalar("volumeFraction", Range::open(0, 1)); }),
+                HasSubstr("packDict:2: volumeFraction 1.2 is out of range; allowed: (0, 1)"));
+    EXPECT_THAT(errorOf([] { parse("x { }").subDict("x").getScalar("min"); }),
+                HasSubstr("required key 'min' is missing in sub-dictionary 'x'"));
+    EXPECT_THAT(errorOf([] { parse("r { min -1; }").subDict("r").getScalar("min", Range::positive()); }),
+                HasSubstr("r.min -1 is out of range; allowed: > 0"));
+    EXPECT_THAT(errorOf([] { parse("sides walls;").getChoice("sides", {"wall", "periodic"}); }),
+                HasSubstr("'walls' is not allowed; use one of: wall | periodic"));
+    EXPECT_THAT(errorOf([] { parse("a 1\nb 2;").getScalar("a"); }), HasSubstr("has 3 values"));
+    EXPECT_THAT(errorOf([] { parse("domain (1 2);").getScalarList("domain", 3); }), HasSubstr("expected 3"));
+    EXPECT_THAT(errorOf([] { parse("n 2.5;").getInt("n"); }), HasSubstr("expected a whole number"));
+    EXPECT_THAT(errorOf([] { parse("b maybe;").getBool("b"); }), HasSubstr("expected true or false"));
+}
+
+TEST(Dictionary, SyntaxErrorsNameTheLine)
+{
+    EXPECT_THAT(errorOf([] { parse("a 1;\nb 2"); }), HasSubstr("packDict:2: entry 'b' has no closing ';'"));
+    EXPECT_THAT(errorOf([] { parse("a {\n b 1;\n"); }), HasSubstr("packDict:1: sub-dictionary 'a' is never closed"));
+    EXPECT_THAT(errorOf([] { parse("a (1 2;"); }), HasSubstr("unexpected ';' inside a list"));
+    EXPECT_THAT(errorOf([] { parse("a 1; }"); }), HasSubstr("remove the extra }"));
+    EXPECT_THAT(errorOf([] { parse("/* open"); }), HasSubstr("never closed"));
+    EXPECT_THAT(errorOf([] { parse("a \"open;"); }), HasSubstr("unterminated string"));
+    EXPECT_THAT(errorOf([] { parse("#calc \"1+1\";"); }), HasSubstr("#calc is not supported"));
+    EXPECT_THROW(Dictionary::readFile("/nonexistent/packDict"), IoError);
+}
