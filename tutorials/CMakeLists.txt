@@ -1,9 +1,12 @@
 # Every tutorial's short mode (Allrun -test) is a CTest case with the label "tutorial".
+# It runs in a copy under build/tutorials, so the source tree stays clean.
 file(GLOB_RECURSE tutorial_allruns CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/Allrun)
 foreach(allrun ${tutorial_allruns})
   get_filename_component(dir ${allrun} DIRECTORY)
   file(RELATIVE_PATH name ${CMAKE_CURRENT_SOURCE_DIR} ${dir})
-  add_test(NAME tutorial/${name} COMMAND ${allrun} -test)
+  set(copy ${CMAKE_BINARY_DIR}/tutorials)
+  add_test(NAME tutorial/${name}
+    COMMAND bash -c "rm -rf '${copy}/${name}' && mkdir -p '${copy}/${name}' && cp '${CMAKE_CURRENT_SOURCE_DIR}/RunFunctions' '${copy}/' && cp -r '${dir}/.' '${copy}/${name}/' && '${copy}/${name}/Allrun' -test")
   set_tests_properties(tutorial/${name} PROPERTIES LABELS tutorial
     ENVIRONMENT "PACKFOAM_BIN=${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" TIMEOUT 900)
 endforeach()

@@ -1,0 +1,50 @@
+// Everything system/packDict says, read and checked once (keys documented in
+// docs/packDict.md and beside readPackSettings in PackSettings.cpp).
+#pragma once
+
+#include "packfoam/core/Dictionary.hpp"
+#include "packfoam/core/Packing.hpp"
+#include "packfoam/generator/PositionDensity.hpp"
+#include "packfoam/generator/SizeDistribution.hpp"
+
+#include <cstdint>
+#include <optional>
+
+namespace packfoam {
+
+/// The paper's Algorithms 1 and 2 (compactFilterCoeffs). Lengths in metres.
+struct CompactFilterCoeffs {
+    double noise = 0;         ///< init_noise: amplitude of the placement noise [m]
+    double rho = 0;           ///< gap below which a sphere counts as compacted [m]
+    int nNeighbour = 2;       ///< the paper's index window (reported; planes come from a cell-list query)
+    double overfill = 1.3;    ///< f_ov: over-production factor of the row/layer counts
+    int maxIterations = 1000; ///< moves allowed per sphere before the error of Algorithm 2
+};
+
+/// The force-biased densification (densifyCoeffs).
+struct DensifyCoeffs {
+    long maxSweeps = 200000;        ///< relaxation sweeps before giving up
+    double jammingTolerance = 1e-4; ///< relative growth per sweep below which the pack is jammed
+};
+
+enum class PackMethod { CompactFilter, Densify };
+
+struct PackSettings {
+    Box box;                             ///< domain [m], periodic axes
+    double scale = 1;                    ///< length unit of the dictionary [m]
+    std::uint64_t seed = 1;
+    std::optional<double> volumeFraction; ///< target solid fraction; absent: as dense as the method reaches
+    PackMethod method = PackMethod::CompactFilter;
+    SizeDistribution radius = SizeDistribution::constant(1);
+    PositionDensity position = PositionDensity::uniform(Box{});
+    CompactFilterCoeffs compactFilter;
+    DensifyCoeffs densify;
+    std::optional<int> voxels;           ///< voxel image with this many cells along the longest edge
+    bool writeStl = true;
+    int stlRefinement = 2;               ///< icosphere subdivisions (20·4^n triangles per sphere)
+};
+
+/// Reads and checks a packDict; throws InputError naming file:line, key, value and the fix.
+PackSettings readPackSettings(const Dictionary& dict);
+
+} // namespace packfoam

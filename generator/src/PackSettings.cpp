@@ -1,0 +1,106 @@
+// Reads system/packDict into PackSettings, checking every value at the boundary.
+// Each key is documented here once (type, unit, default, allowed range); docs/packDict.md
+// shows a complete example.
+#include "packfoam/generator/PackSettings.hpp"
+
+#include "packfoam/core/Error.hpp"
+#include "packfoam/core/Log.hpp"
+
+#include <algorithm>
+
+namespace packfoam {
+
+namespace {
+
+/// `periodic true;` or `periodic (true false true);`
+std::array<bool, 3> readPeriodic(const Dictionary& d)
+{
+    if (!d.found("periodic")) return {false, false, false};
+    const auto& v = d.values("periodic");
+    auto toBool = [&](const DictValue& x) {
+        if (x.isWord()) {
+            if (x.text == "true" || x.text == "yes" || x.text == "on") return true;
+            if (x.text == "false" || x.text == "no" || x.text == "off") return false;
+        }
+        d.fail("periodic", "expected true or false (or a list of three), found " + x.describe());
+    };
+    if (v.size() == 1 && !v[0].isList()) {
+        const bool b = toBool(v[0]);
+        return {b, b, b};
+    }
+    if (v.size() != 1 || v[0].items.size() != 3)
+        d.fail("periodic", "expected one word or a list of three, e.g. periodic (true true false);");
+    return {toBool(v[0].items[0]), toBool(v[0].items[1]), toBool(v[0].items[2])};
+}
+
+} // namespace
+
+PackSettings readPackSettings(const Dictionary& d)
+{
+    PackSettings s;
+    // scale: metres per dictionary length unit (as in blockMeshDict); default 1; > 0.
+    s.scale = d.getScalarOr("scale", 1.0, Range::positive());
+    // domain: (Lx Ly Lz) box edge lengths, times scale; required; each > 0.
+    const auto domain = d.getScalarList("domain", 3);
+    for (int i = 0; i < 3; ++i) {
+        if (!(domain[i] > 0))
+            d.fail("domain", "edge " + formatNumber(domain[i]) + " must be positive");
+        s.box.length[i] = domain[i] * s.scale;
+    }
+    // periodic: true|false for all axes, or (px py pz); default false (walls).
+    s.box.periodic = readPeriodic(d);
+    // seed: non-negative whole number; default 1. The same seed gives the same packing.
+    s.seed = static_cast<std::uint64_t>(d.getIntOr("seed", 1, Range::closed(0, 9e15)));
+    // volumeFraction: target solid fraction in (0, 0.74]; absent = as dense as the method reaches.
+    s.volumeFraction = d.findScalar("volumeFraction", {0, 0.74048, true, false});
+    // method: compactFilter (the paper's Algorithms 1-3) | densify (force-biased, then filter).
+    const auto method = d.getChoice("method", {"compactFilter", "densify"}, "compactFilter");
+    s.method = method == "densify" ? PackMethod::Densify : PackMethod::CompactFilter;
+    // radius { ... }: the size law (SizeDistribution::fromDict documents its keys).
+    s.radius = SizeDistribution::fromDict(d.subDict("radius"), s.scale);
+    // position { x {...} y {...} z {...} }: centre densities per axis; default uniform.
+    s.position = PositionDensity::fromDict(d.findDict("position"), s.box, s.scale);
+
+    const double rMax = s.radius.maxRadius();
+    const double shortest = std::min({s.box.length.x, s.box.length.y, s.box.length.z});
+    if (2 * rMax > shortest)
+        d.fail("domain", "is smaller than one sphere: the shortest edge " + formatNumber(shortest / s.scale)
+                             + " is below the largest diameter " + formatNumber(2 * rMax / s.scale)
+                             + " of the radius law; enlarge domain or lower the radii");
+
+    // compactFilterCoeffs: the paper's parameters, lengths times scale.
+    const double rMean = s.radius.meanRadius();
+    if (const Dictionary* c = d.findDict("compactFilterCoeffs")) {
+        // noise: placement noise amplitude (init_noise); default 0.5 mean radius; >= 0.
+        s.compactFilter.noise = c->getScalarOr("noise", 0.5 * rMean / s.scale, Range::nonNegative()) * s.scale;
+        // rho: compaction gap tolerance; default 1e-3 mean radius; > 0.
+        s.compactFilter.rho = c->getScalarOr("rho", 1e-3 * rMean / s.scale, Range::positive()) * s.scale;
+        // nNeighbour: the paper's neighbour window (informational: planes come from a cell-list query).
+        s.compactFilter.nNeighbour = static_cast<int>(c->getIntOr("nNeighbour", 2, Range::closed(1, 100)));
+        // overfill: f_ov > 1, over-production of rows/layers; default 1.3.
+        s.compactFilter.overfill = c->getScalarOr("overfill", 1.3, {1, 10, true, false});
+        // maxIterations: moves allowed per sphere in Algorithm 2; default 1000.
+        s.compactFilter.maxIterations = static_cast<int>(c->getIntOr("maxIterations", 1000, Range::closed(1, 1e9)));
+        c->warnUnused({"noise", "rho", "nNeighbour", "overfill", "maxIterations"});
+    } else {
+        s.compactFilter.noise = 0.5 * rMean;
+        s.compactFilter.rho = 1e-3 * rMean;
+    }
+    // densifyCoeffs { maxSweeps N; }: relaxation sweeps before densify gives up; default 200000.
+    if (const Dictionary* c = d.findDict("densifyCoeffs")) {
+        s.densify.maxSweeps = c->getIntOr("maxSweeps", s.densify.maxSweeps, Range::closed(1, 1e12));
+        c->warnUnused({"maxSweeps"});
+    }
+    // voxels: write a voxel image with N cells along the longest edge; 8 <= N <= 2048.
+    if (d.found("voxels")) s.voxels = static_cast<int>(d.getInt("voxels", Range::closed(8, 2048)));
+    // stl: write constant/triSurface/packing.stl; default yes. stlRefinement: icosphere
+    // subdivisions 0..5 (20·4^n triangles per sphere); default 2.
+    s.writeStl = d.getBoolOr("stl", true);
+    s.stlRefinement = static_cast<int>(d.getIntOr("stlRefinement", 2, Range::closed(0, 5)));
+
+    d.warnUnused({"scale", "domain", "periodic", "seed", "volumeFraction", "method", "radius", "position",
+                  "compactFilterCoeffs", "densifyCoeffs", "voxels", "stl", "stlRefinement"});
+    return s;
+}
+
+} // namespace packfoam
