@@ -33,6 +33,8 @@ endif()
 
 add_subdirectory(core)
 add_subdirectory(generator)
+add_subdirectory(lbm)
+add_subdirectory(utilities)
 
 if(PACKFOAM_BUILD_TESTS)
   enable_testing()

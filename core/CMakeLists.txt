@@ -6,6 +6,9 @@ add_library(packfoam_core
   src/Json.cpp
   src/Log.cpp
   src/Packing.cpp
+  src/Voxeliser.cpp
+  src/StlWriter.cpp
+  src/VtkWriter.cpp
 )
 add_library(packfoam::core ALIAS packfoam_core)
 target_include_directories(packfoam_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

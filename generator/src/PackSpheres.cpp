@@ -1,13 +1,151 @@
-// packSpheres: the pipeline from packDict to the written outputs.
+// packSpheres: packDict → generate (compactFilter or densify, then the position filter)
+// → exact overlap and containment checks → report → every output, written atomically
+// and only after everything has succeeded.
 #include "packfoam/generator/PackSpheres.hpp"
 
+#include "packfoam/core/AtomicFile.hpp"
 #include "packfoam/core/Error.hpp"
+#include "packfoam/core/Json.hpp"
+#include "packfoam/core/Log.hpp"
+#include "packfoam/core/StlWriter.hpp"
+#include "packfoam/core/Voxeliser.hpp"
+#include "packfoam/core/VtkWriter.hpp"
+#include "packfoam/generator/CompactFilter.hpp"
+#include "packfoam/generator/Densify.hpp"
+#include "packfoam/generator/OverlapCheck.hpp"
+#include "packfoam/generator/PackSettings.hpp"
+#include "packfoam/generator/PackingReport.hpp"
+#include "packfoam/generator/PositionFilter.hpp"
+
+#include <chrono>
 
 namespace packfoam {
 
-void packSpheres(const CaseOptions&)
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+/// Refuses a target above the largest feasible fraction, naming the key and the fix.
+void requireFeasible(const Dictionary& dict, double target, double feasible, const std::string& method,
+                     const std::string& fix)
 {
-    throw Error("packSpheres: generation is not built yet");
+    if (target > feasible)
+        dict.fail("volumeFraction", formatNumber(target, 4) + " is above what " + method
+                                        + " reaches for this size law and position density ("
+                                        + formatNumber(feasible, 4) + "); " + fix);
+}
+
+} // namespace
+
+void packSpheres(const CaseOptions& options)
+{
+    const auto start = Clock::now();
+    const auto dictFile = options.dictPath("packDict");
+    const Dictionary dict = Dictionary::readFile(dictFile);
+    const PackSettings s = readPackSettings(dict);
+    const RadiusSampler drawRadius = [&](Rng& rng) { return s.radius.sample(rng); };
+    Rng rng(s.seed);
+
+    Json generation;
+    std::vector<Sphere> dense;
+    double feasible = 0;
+    if (s.method == PackMethod::CompactFilter) {
+        generation["method"] = "compactFilter";
+        info("packSpheres: compacting (the paper's Algorithms 1 and 2)");
+        const auto t = Clock::now();
+        CompactResult c = compactPacking(s.box, drawRadius, s.radius.meanRadius(), s.compactFilter, rng);
+        dense = std::move(c.spheres);
+        const double vg = c.volumeFraction * s.box.volume();
+        generation["laidOut"] = c.generated;
+        generation["compacted"] = dense.size();
+        generation["compactedFraction"] = c.volumeFraction;
+        generation["moves"] = c.moves;
+        generation["compactSeconds"] = secondsSince(t);
+        feasible = maxFeasibleFraction(vg, s.box, s.position);
+        generation["maxFeasibleFraction"] = feasible;
+        if (s.volumeFraction)
+            requireFeasible(dict, *s.volumeFraction, feasible, "compactFilter",
+                            "use method densify or lower volumeFraction");
+    } else {
+        generation["method"] = "densify";
+        // A uniform position density needs no filter: densify straight to the target. Otherwise
+        // densify to the fraction the filter needs where f is largest, then filter.
+        std::optional<double> denseTarget = s.volumeFraction;
+        if (s.volumeFraction && !s.position.isUniform())
+            denseTarget = *s.volumeFraction * s.box.volume() * s.position.maxPdf();
+        info("packSpheres: densifying" + (denseTarget ? " to volume fraction " + formatNumber(*denseTarget, 4)
+                                                       : std::string(" to jamming")));
+        const auto t = Clock::now();
+        DensifyResult d;
+        try {
+            d = denseTarget ? densifyToFraction(s.box, drawRadius, *denseTarget, s.densify, rng)
+                            : densifyToJamming(s.box, drawRadius, s.densify, rng);
+        } catch (const NumericalError& e) {
+            if (s.volumeFraction)
+                dict.fail("volumeFraction", formatNumber(*s.volumeFraction, 4) + " cannot be reached by densify"
+                                                + (s.position.isUniform() ? "" : " with this position density (it needs "
+                                                   + formatNumber(*denseTarget, 4) + " where the density peaks)")
+                                                + ": " + e.what() + "; lower volumeFraction");
+            throw;
+        }
+        dense = std::move(d.spheres);
+        generation["denseFraction"] = d.volumeFraction;
+        generation["sweeps"] = d.sweeps;
+        generation["jammed"] = d.jammed;
+        generation["densifySeconds"] = secondsSince(t);
+        feasible = maxFeasibleFraction(d.volumeFraction * s.box.volume(), s.box, s.position);
+        generation["maxFeasibleFraction"] = feasible;
+    }
+
+    // Algorithm 3: keep spheres with probability ∝ f(x, y, z), size-independently. Without a
+    // target, keep as many as the density allows (everything for a uniform density).
+    const double target = s.volumeFraction.value_or(feasible);
+    std::vector<Sphere> kept = s.position.isUniform() && !s.volumeFraction
+        ? std::move(dense)
+        : filterPositions(dense, s.box, s.position, target, rng).spheres;
+
+    Packing packing;
+    packing.box = s.box;
+    packing.spheres = std::move(kept);
+    packing.info["method"] = generation["method"].get<std::string>();
+    packing.info["seed"] = std::to_string(s.seed);
+    packing.info["generator"] = std::string("packSpheres ") + PACKFOAM_VERSION;
+    packing.info["radius"] = s.radius.toJson().dump();
+    if (packing.spheres.empty())
+        throw InputError(dictFile.string() + ": the packing is empty; raise volumeFraction or enlarge domain");
+
+    verifyPacking(packing); // exact overlap and containment check: an error, never a warning
+    generation["seconds"] = secondsSince(start);
+    generation["spheresPerSecond"] = double(packing.spheres.size()) / std::max(1e-9, secondsSince(start));
+
+    const Json report = packingReport(packing, s, generation);
+    const std::string markdown = reportMarkdown(report);
+    TriangleMesh surface;
+    if (s.writeStl) surface = packingSurface(packing, s.stlRefinement);
+    std::optional<VoxelGrid> voxels;
+    if (s.voxels) voxels = voxelise(packing, *s.voxels);
+
+    // Everything is computed: write. Each file is replaced atomically.
+    const auto& dir = options.caseDir;
+    writePackingCsv(dir / "constant/packing.csv", packing);
+    writeVtpSpheres(dir / "constant/packing.vtp", packing);
+    if (s.writeStl) writeStlBinary(dir / "constant/triSurface/packing.stl", surface, "packing");
+    if (voxels) {
+        const double h = voxels->spacing;
+        writeVti(dir / "constant/voxels.vti", voxels->cells, {h, h, h}, {0, 0, 0},
+                 {VtkArray{"solid", 1, voxels->solid}});
+    }
+    writeJson(dir / "postProcessing/packSpheres/report.json", report);
+    writeTextFile(dir / "postProcessing/packSpheres/report.md", markdown);
+
+    info("packSpheres: " + std::to_string(packing.spheres.size()) + " spheres, volume fraction "
+         + formatNumber(packing.volumeFraction(), 5)
+         + (s.volumeFraction ? " (target " + formatNumber(*s.volumeFraction, 4) + ")" : std::string())
+         + ", " + formatNumber(report["contacts"]["meanCoordination"].get<double>(), 3) + " contacts per sphere, "
+         + formatNumber(secondsSince(start), 3) + " s");
+    info("packSpheres: wrote constant/packing.{csv,vtp}" + std::string(s.writeStl ? ", constant/triSurface/packing.stl" : "")
+         + (voxels ? ", constant/voxels.vti" : "") + ", postProcessing/packSpheres/report.{json,md}");
 }
 
 } // namespace packfoam

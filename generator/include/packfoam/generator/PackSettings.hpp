@@ -24,7 +24,8 @@ struct CompactFilterCoeffs {
 /// The force-biased densification (densifyCoeffs).
 struct DensifyCoeffs {
     long maxSweeps = 200000;        ///< relaxation sweeps before giving up
-    double jammingTolerance = 1e-4; ///< relative growth per sweep below which the pack is jammed
+    double jammingTolerance = 1e-4; ///< relative growth of the radii over jammingWindow sweeps below which the pack is jammed
+    long jammingWindow = 2000;      ///< sweeps over which growth is measured for jamming
 };
 
 enum class PackMethod { CompactFilter, Densify };
@@ -36,7 +37,7 @@ struct PackSettings {
     std::optional<double> volumeFraction; ///< target solid fraction; absent: as dense as the method reaches
     PackMethod method = PackMethod::CompactFilter;
     SizeDistribution radius = SizeDistribution::constant(1);
-    PositionDensity position = PositionDensity::uniform(Box{});
+    PositionDensity position = PositionDensity::uniform(Box{{1, 1, 1}});
     CompactFilterCoeffs compactFilter;
     DensifyCoeffs densify;
     std::optional<int> voxels;           ///< voxel image with this many cells along the longest edge

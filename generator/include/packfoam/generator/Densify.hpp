@@ -1,0 +1,42 @@
+// Dense random packings beyond the paper's pi/6 limit: soft-sphere overlap relaxation with
+// slow growth of the radii (in the spirit of the force-biased algorithm, Jodrey & Tory 1985;
+// Moscinski, Bargiel, Rycerz & Jacobs 1989), relaxed by FIRE (Bitzek et al. 2006).
+#pragma once
+
+#include "packfoam/core/Packing.hpp"
+#include "packfoam/generator/CompactFilter.hpp"
+#include "packfoam/generator/PackSettings.hpp"
+#include "packfoam/generator/Random.hpp"
+
+#include <vector>
+
+namespace packfoam {
+
+struct DensifyResult {
+    std::vector<Sphere> spheres; ///< overlap-free at the drawn radii (exact check passed)
+    double volumeFraction = 0;   ///< their volume over the box volume
+    long sweeps = 0;             ///< relaxation sweeps (force evaluations), all passes
+    bool jammed = false;         ///< true when the fraction is the jamming one (densifyToJamming)
+};
+
+/// Draws radii until their volume is targetFraction·v within half a sphere volume, places the
+/// centres uniformly at random and relaxes overlaps while the radii grow by a common factor
+/// from a loose start up to the drawn radii (never beyond: the size law stays as drawn).
+/// Stops at the first sweep with no overlap at radii inflated by 1e-6, so that the result is
+/// strictly overlap-free. Walled faces push spheres inside; periodic ones use the minimum
+/// image. Throws NumericalError stating the fraction reached if the pack jams first (target
+/// too close to or above jamming) or coeffs.maxSweeps is exceeded, InputError for a target
+/// outside (0, 0.9) or a bad radius.
+DensifyResult densifyToFraction(const Box& box, const RadiusSampler& sampleRadius,
+                                double targetFraction, const DensifyCoeffs& coeffs, Rng& rng);
+
+/// As dense as this protocol goes. Pass 1 draws radii for a fraction of 0.64, grows their
+/// common scale with the count fixed until the growth stalls (jammingTolerance over
+/// jammingWindow sweeps) and takes the largest overlap-free scale of that configuration as
+/// the jamming fraction. Pass 2 re-draws radii for that fraction and runs densifyToFraction
+/// (lowering the target by 0.5 % at most three times if the new sample jams first), so the
+/// radii keep the drawn law. Returns jammed = true.
+DensifyResult densifyToJamming(const Box& box, const RadiusSampler& sampleRadius,
+                               const DensifyCoeffs& coeffs, Rng& rng);
+
+} // namespace packfoam

@@ -1,0 +1,229 @@
+// The packing report (PackingReport.hpp): statistics that show a packing follows its
+// laws. Tests follow the paper's Section 4.2 (χ² of the sizes, Table 3; KS and
+// Shapiro–Wilk of the positions, Table 4) and extend them to the volume basis.
+#include "packfoam/generator/PackingReport.hpp"
+
+#include "packfoam/core/Log.hpp"
+#include "packfoam/generator/CellList.hpp"
+#include "packfoam/generator/SlabProfile.hpp"
+#include "packfoam/generator/Statistics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <sstream>
+
+namespace packfoam {
+
+namespace {
+
+constexpr int sizeBins = 10;   // as the paper's Table 3
+constexpr int profileSlabs = 20;
+constexpr std::size_t shapiroWilkMax = 5000; // Royston's approximation holds up to n = 5000
+constexpr double contactGap = 1e-3; // a contact: surface gap below 0.1 % of the mean diameter of the pair
+
+Json testJson(const TestResult& t, const char* statistic)
+{
+    Json j;
+    j[statistic] = t.statistic;
+    j["pValue"] = t.pValue;
+    if (t.dof > 0) j["dof"] = t.dof;
+    return j;
+}
+
+Json momentsJson(const Moments& m)
+{
+    return Json{{"n", m.n}, {"mean", m.mean}, {"stdDev", m.stdDev}, {"skewness", m.skewness},
+                {"excessKurtosis", m.excessKurtosis}};
+}
+
+/// χ² on the volume basis: the volume share of each bin against the law's, as counts of
+/// n_eff = (Σw)²/Σw² effective spheres (w = r³), the same effective size as the weighted KS.
+TestResult volumeChiSquare(const std::vector<double>& radii, const SizeDistribution& law)
+{
+    const double lo = law.minRadius(), hi = law.maxRadius();
+    std::vector<double> share(sizeBins, 0.0), expected(sizeBins, 0.0);
+    double sw = 0, sw2 = 0;
+    for (double r : radii) {
+        const double w = r * r * r;
+        int b = hi > lo ? static_cast<int>((r - lo) / (hi - lo) * sizeBins) : 0;
+        b = std::clamp(b, 0, sizeBins - 1);
+        share[b] += w;
+        sw += w;
+        sw2 += w * w;
+    }
+    const double nEff = sw * sw / sw2;
+    for (int b = 0; b < sizeBins; ++b) {
+        const double a = lo + (hi - lo) * b / sizeBins, c = lo + (hi - lo) * (b + 1) / sizeBins;
+        expected[b] = nEff * (law.volumeCdf(c) - law.volumeCdf(a));
+        share[b] = nEff * share[b] / sw;
+    }
+    return chiSquare(share, expected);
+}
+
+Json sizeSection(const Packing& p, const SizeDistribution& law)
+{
+    std::vector<double> radii;
+    radii.reserve(p.spheres.size());
+    for (const auto& s : p.spheres) radii.push_back(s.radius);
+    Json j;
+    j["law"] = law.toJson();
+    j["min"] = p.minRadius();
+    j["max"] = p.maxRadius();
+    j["byNumber"] = momentsJson(moments(radii));
+    j["byNumber"]["expectedMean"] = law.meanRadius();
+    if (law.maxRadius() > law.minRadius() && radii.size() >= 8) {
+        auto cdf = [&](double r) { return law.cdf(r); };
+        auto vcdf = [&](double r) { return law.volumeCdf(r); };
+        j["byNumber"]["chiSquare"] = testJson(chiSquareAgainstCdf(radii, cdf, law.minRadius(), law.maxRadius(), sizeBins), "chiSquare");
+        j["byNumber"]["kolmogorovSmirnov"] = testJson(kolmogorovSmirnov(radii, cdf), "D");
+        std::vector<double> w;
+        for (double r : radii) w.push_back(r * r * r);
+        j["byVolume"]["chiSquare"] = testJson(volumeChiSquare(radii, law), "chiSquare");
+        j["byVolume"]["kolmogorovSmirnov"] = testJson(kolmogorovSmirnovWeighted(radii, w, vcdf), "D");
+    } else {
+        j["note"] = "equal spheres or too few to test";
+    }
+    return j;
+}
+
+Json positionSection(const Packing& p, const PositionDensity& density)
+{
+    Json axes = Json::object();
+    const char* names[3] = {"x", "y", "z"};
+    for (int a = 0; a < 3; ++a) {
+        std::vector<double> c;
+        c.reserve(p.spheres.size());
+        for (const auto& s : p.spheres) c.push_back(s.centre[a]);
+        const AxisDensity& target = density.axis(a);
+        Json j;
+        j["target"] = target.toJson();
+        j["moments"] = momentsJson(moments(c));
+        if (c.size() >= 8) {
+            j["kolmogorovSmirnov"] = testJson(kolmogorovSmirnov(c, [&](double x) { return target.cdf(x); }), "D");
+            if (target.name() == "normal") {
+                std::vector<double> sub(c.begin(), c.begin() + static_cast<long>(std::min(c.size(), shapiroWilkMax)));
+                j["shapiroWilk"] = testJson(shapiroWilk(sub), "W");
+                if (c.size() > shapiroWilkMax) j["shapiroWilk"]["note"] = "first 5000 centres";
+            }
+        }
+        j["slabSolidFraction"] = slabSolidFraction(p, a, profileSlabs);
+        axes[names[a]] = j;
+    }
+    return axes;
+}
+
+Json contactSection(const Packing& p)
+{
+    std::vector<int> count(p.spheres.size(), 0);
+    std::size_t contacts = 0;
+    double minGap = std::numeric_limits<double>::infinity();
+    if (p.spheres.size() >= 2) {
+        const double reach = 2 * p.maxRadius() * (1 + contactGap);
+        CellList cells(p.box, reach);
+        cells.build(p.spheres);
+        cells.forEachPair([&](std::size_t i, std::size_t j) {
+            const double sum = p.spheres[i].radius + p.spheres[j].radius;
+            const double gap = norm(p.box.separation(p.spheres[i].centre, p.spheres[j].centre)) - sum;
+            minGap = std::min(minGap, gap / sum);
+            if (gap < contactGap * sum) {
+                ++contacts;
+                ++count[i];
+                ++count[j];
+            }
+        });
+    }
+    const double mean = p.spheres.empty() ? 0 : 2.0 * double(contacts) / double(p.spheres.size());
+    int maxCount = 0;
+    std::size_t rattlers = 0;
+    for (int c : count) { maxCount = std::max(maxCount, c); rattlers += c == 0; }
+    Json j{{"definition", "surface gap below 0.1 % of the pair's summed radii"},
+           {"contacts", contacts}, {"meanCoordination", mean}, {"maxCoordination", maxCount},
+           {"spheresWithoutContact", rattlers}};
+    if (std::isfinite(minGap)) j["smallestRelativeGap"] = minGap;
+    return j;
+}
+
+std::string num(const Json& v, int digits = 4)
+{
+    if (v.is_number()) return formatNumber(v.get<double>(), digits);
+    if (v.is_null()) return "–";
+    return v.dump();
+}
+
+} // namespace
+
+Json packingReport(const Packing& p, const PackSettings& s, const Json& generation)
+{
+    Json r;
+    r["packFoamVersion"] = PACKFOAM_VERSION;
+    r["generation"] = generation;
+    r["box"] = {{"length", {p.box.length.x, p.box.length.y, p.box.length.z}},
+                {"periodic", {p.box.periodic[0], p.box.periodic[1], p.box.periodic[2]}},
+                {"scale", s.scale}};
+    r["count"] = p.spheres.size();
+    r["volumeFraction"] = {{"target", s.volumeFraction ? Json(*s.volumeFraction) : Json()},
+                           {"realised", p.volumeFraction()}};
+    r["size"] = sizeSection(p, s.radius);
+    r["position"] = positionSection(p, s.position);
+    r["contacts"] = contactSection(p);
+    return r;
+}
+
+std::string reportMarkdown(const Json& r)
+{
+    std::ostringstream m;
+    const Json& g = r["generation"];
+    m << "# Packing report\n\n";
+    m << "| quantity | value |\n|---|---|\n";
+    m << "| method | " << g.value("method", "?") << " |\n";
+    m << "| spheres | " << r["count"].get<std::size_t>() << " |\n";
+    m << "| volume fraction (target) | " << num(r["volumeFraction"]["target"]) << " |\n";
+    m << "| volume fraction (realised) | " << num(r["volumeFraction"]["realised"], 6) << " |\n";
+    for (const auto& [k, v] : g.items())
+        if (k != "method" && (v.is_number() || v.is_boolean())) m << "| " << k << " | " << num(v) << " |\n";
+    const Json& c = r["contacts"];
+    m << "| mean coordination number | " << num(c["meanCoordination"], 3) << " (" << c["definition"].get<std::string>() << ") |\n";
+    m << "\n## Sizes\n\n";
+    const Json& sz = r["size"];
+    m << "Law: `" << sz["law"].dump() << "`\n\n";
+    m << "| basis | mean radius [m] | expected | χ² (dof) | p | KS D | p |\n|---|---|---|---|---|---|---|\n";
+    if (sz.contains("byVolume")) {
+        for (const char* basis : {"byNumber", "byVolume"}) {
+            const Json& b = sz[basis];
+            m << "| " << (basis == std::string("byNumber") ? "number" : "volume") << " | "
+              << (b.contains("mean") ? num(b["mean"]) : "–") << " | "
+              << (b.contains("expectedMean") ? num(b["expectedMean"]) : "–") << " | "
+              << num(b["chiSquare"]["chiSquare"]) << " (" << b["chiSquare"].value("dof", 0) << ") | "
+              << num(b["chiSquare"]["pValue"], 3) << " | " << num(b["kolmogorovSmirnov"]["D"]) << " | "
+              << num(b["kolmogorovSmirnov"]["pValue"], 3) << " |\n";
+        }
+    } else {
+        m << "| number | " << num(sz["byNumber"]["mean"]) << " | " << num(sz["byNumber"]["expectedMean"])
+          << " | – | – | – | – |\n";
+    }
+    m << "\n## Positions (sphere centres)\n\n";
+    m << "| axis | target | mean | std dev | skewness | excess kurtosis | KS D | p | Shapiro–Wilk W | p |\n"
+         "|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const auto& [axis, a] : r["position"].items()) {
+        const Json& mo = a["moments"];
+        m << "| " << axis << " | " << a["target"].value("distribution", "?") << " | " << num(mo["mean"]) << " | "
+          << num(mo["stdDev"]) << " | " << num(mo["skewness"], 3) << " | " << num(mo["excessKurtosis"], 3) << " | "
+          << (a.contains("kolmogorovSmirnov") ? num(a["kolmogorovSmirnov"]["D"]) : "–") << " | "
+          << (a.contains("kolmogorovSmirnov") ? num(a["kolmogorovSmirnov"]["pValue"], 3) : "–") << " | "
+          << (a.contains("shapiroWilk") ? num(a["shapiroWilk"]["W"]) : "–") << " | "
+          << (a.contains("shapiroWilk") ? num(a["shapiroWilk"]["pValue"], 3) : "–") << " |\n";
+    }
+    m << "\n## Solid fraction in " << profileSlabs << " slabs along each axis (exact cap volumes)\n\n";
+    m << "| slab |";
+    for (const auto& [axis, a] : r["position"].items()) m << ' ' << axis << " |";
+    m << "\n|---|---|---|---|\n";
+    for (int i = 0; i < profileSlabs; ++i) {
+        m << "| " << i + 1 << " |";
+        for (const auto& [axis, a] : r["position"].items()) m << ' ' << num(a["slabSolidFraction"][i], 3) << " |";
+        m << '\n';
+    }
+    return m.str();
+}
+
+} // namespace packfoam

@@ -1,0 +1,12 @@
+# packfoam::lbm — voxelised packings on a D3Q19 lattice: collision operators, kernels,
+# bounce-back walls, body-force drive and Darcy permeability; app lbmPermeability.
+file(GLOB lbm_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(packfoam_lbm ${lbm_sources})
+add_library(packfoam::lbm ALIAS packfoam_lbm)
+target_include_directories(packfoam_lbm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(packfoam_lbm
+  PUBLIC packfoam::core OpenMP::OpenMP_CXX
+  PRIVATE packfoam_warnings packfoam_native)
+
+add_executable(lbmPermeability apps/lbmPermeability.cpp)
+target_link_libraries(lbmPermeability PRIVATE packfoam::lbm packfoam_warnings)

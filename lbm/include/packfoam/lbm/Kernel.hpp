@@ -1,0 +1,47 @@
+// Time stepping of the lattice: the interface shared by the plain dense reference kernel
+// (two lattices, collide then push) and the fast sparse AA-pattern kernel (Bailey et al. 2009),
+// both with TRT/BGK collision, Guo forcing and halfway bounce-back.
+#pragma once
+
+#include "packfoam/lbm/Collision.hpp"
+#include "packfoam/lbm/Lattice.hpp"
+
+#include <array>
+#include <cstddef>
+#include <memory>
+#include <vector>
+
+namespace packfoam::lbm {
+
+/// Sums over the fluid nodes of the current (streamed) state.
+struct FlowMoments {
+    std::array<double, 3> momentum{0, 0, 0}; ///< sum of rho u, u = (sum f c + F/2)/rho
+    double sumSpeed = 0;                     ///< sum of |u|
+    double maxSpeed = 0;                     ///< largest |u|
+    bool finite = true;                      ///< false if any population is NaN or infinite
+};
+
+/// A lattice Boltzmann time stepper. Steps are taken in pairs (the AA pattern's even and odd
+/// half-steps); after advance() every kernel holds the same state f(x, t).
+class Kernel {
+public:
+    virtual ~Kernel() = default;
+    /// Advances by `steps` time steps (rounded up to an even number).
+    virtual void advance(long steps) = 0;
+    virtual FlowMoments moments() const = 0;
+    /// Velocity (3 per node) and density of every fluid node, nodes in cell order.
+    virtual void fields(std::vector<double>& velocity, std::vector<double>& density) const = 0;
+    virtual std::size_t nodeCount() const = 0;
+    /// Bytes of memory per fluid node (populations, neighbour slots and padding).
+    virtual double bytesPerNode() const = 0;
+};
+
+/// The obviously correct kernel: dense arrays over all cells, double, collide then push.
+std::unique_ptr<Kernel> makeReferenceKernel(const LatticeGeometry& geometry, const CollisionParameters<double>& p);
+
+/// The fast kernel: fluid nodes only, AA pattern in place, structure of arrays with padded
+/// strides, OpenMP. `R` is float or double; populations are stored as f_i - w_i.
+template <class R>
+std::unique_ptr<Kernel> makeAaKernel(const SparseLattice& lattice, const CollisionParameters<double>& p);
+
+} // namespace packfoam::lbm

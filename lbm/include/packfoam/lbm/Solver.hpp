@@ -1,0 +1,64 @@
+// Darcy permeability on a lattice: drives the flow with a uniform body force (Guo forcing,
+// periodic along the flow), steps a kernel until k = nu <u> / F stops changing, and checks
+// stability (NaN, Mach) on the way. Everything here is in lattice units (see Units.hpp).
+#pragma once
+
+#include "packfoam/lbm/Lattice.hpp"
+
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace packfoam::lbm {
+
+enum class CollisionModel { Bgk, Trt };
+enum class Precision { Float, Double };
+enum class KernelChoice { Aa, Reference };
+
+std::string toString(CollisionModel model);
+std::string toString(Precision precision);
+
+struct SolverSettings {
+    CollisionModel collision = CollisionModel::Trt;
+    double tau = 1.0;            ///< relaxation time, > 1/2
+    double magic = 3.0 / 16.0;   ///< TRT's Lambda
+    Precision precision = Precision::Double;
+    KernelChoice kernel = KernelChoice::Aa;
+    int flowAxis = 2;            ///< 0 x, 1 y, 2 z
+    double force = 1e-6;         ///< lattice body force density along flowAxis
+    double tolerance = 1e-6;     ///< converged when |k - k_prev| / |k| over checkInterval steps is below
+    long maxSteps = 200000;
+    long checkInterval = 100;    ///< steps between convergence checks (even)
+    bool paperCriterion = false; ///< also require the seed paper's: sum |u_flow| changes < 1e-4 (relative) over 50 steps
+    double maxMach = 0.1;        ///< stop with NumericalError above this Mach number
+    bool progress = true;        ///< progress lines on stdout
+    bool keepFields = false;     ///< fill LatticeSolution::velocity and density
+};
+
+struct LatticeSolution {
+    double latticePermeability = 0; ///< k in cells^2
+    double superficialVelocity = 0; ///< sum of u_flow over fluid / all cells
+    double tortuosity = 1;          ///< <|u|> / <u_flow> over the fluid
+    double mach = 0;                ///< max |u| / c_s
+    double latticeNu = 0;
+    bool converged = false;
+    long steps = 0;
+    double relativeChange = 0;      ///< last relative change of k
+    double wallTime = 0;            ///< [s]
+    double mlups = 0;               ///< million fluid-node updates per second
+    double bytesPerNode = 0;
+    std::size_t fluidNodes = 0;
+    std::vector<double> velocity;   ///< 3 per fluid node (keepFields)
+    std::vector<double> density;
+};
+
+/// Refuses settings that cannot run (tau <= 1/2, non-positive tolerance, ...) with InputError.
+void checkSolverSettings(const SolverSettings& settings);
+
+/// Runs the lattice to a steady state and returns its permeability. Throws NumericalError
+/// (and returns nothing) on NaN/Inf or when the Mach number exceeds settings.maxMach.
+/// The flow axis must be periodic (body-force drive).
+LatticeSolution solveLatticePermeability(const LatticeGeometry& geometry, const SolverSettings& settings);
+
+} // namespace packfoam::lbm

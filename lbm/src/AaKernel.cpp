@@ -1,0 +1,221 @@
+// The fast kernel: fluid nodes only, the AA pattern in place (Bailey et al. 2009) on one
+// structure-of-arrays buffer with padded strides, OpenMP, and populations stored as f_i - w_i
+// so that float keeps its digits at Stokes-flow forcing (Lehmann et al. 2022, FluidX3D).
+#include "packfoam/lbm/Kernel.hpp"
+
+#include "packfoam/core/Error.hpp"
+
+#include <sys/mman.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <new>
+
+namespace packfoam::lbm {
+
+namespace {
+
+/// A 2 MiB aligned buffer with transparent huge pages requested, freed on destruction.
+template <class T>
+class AlignedBuffer {
+public:
+    explicit AlignedBuffer(std::size_t count)
+    {
+        constexpr std::size_t align = std::size_t{1} << 21;
+        bytes_ = ((count * sizeof(T) + align - 1) / align) * align;
+        data_ = static_cast<T*>(std::aligned_alloc(align, bytes_));
+        if (!data_) throw std::bad_alloc();
+        madvise(data_, bytes_, MADV_HUGEPAGE);
+    }
+    AlignedBuffer(const AlignedBuffer&) = delete;
+    AlignedBuffer& operator=(const AlignedBuffer&) = delete;
+    ~AlignedBuffer() { std::free(data_); }
+    T* data() { return data_; }
+    const T* data() const { return data_; }
+    std::size_t bytes() const { return bytes_; }
+
+private:
+    T* data_ = nullptr;
+    std::size_t bytes_ = 0;
+};
+
+/// Each population's stride: rounded up to 4 KiB, plus one cache line, so that the 19 streams
+/// do not fall on the same cache sets.
+std::size_t paddedStride(std::size_t count, std::size_t elementBytes)
+{
+    const std::size_t perPage = 4096 / elementBytes;
+    const std::size_t perLine = 64 / elementBytes;
+    return ((count + perPage - 1) / perPage) * perPage + perLine;
+}
+
+template <class R>
+class AaKernel final : public Kernel {
+public:
+    AaKernel(const SparseLattice& lattice, const CollisionParameters<double>& p)
+        : nodes_(lattice.nodeCount()), stride_(paddedStride(nodes_, sizeof(R))),
+          slotStride_(paddedStride(nodes_, sizeof(std::int32_t))), f_(19 * stride_), slots_(18 * slotStride_)
+    {
+        p_.omegaPlus = static_cast<R>(p.omegaPlus);
+        p_.omegaMinus = static_cast<R>(p.omegaMinus);
+        for (int a = 0; a < 3; ++a) p_.force[a] = static_cast<R>(p.force[a]);
+        const std::vector<std::int32_t> slots = lattice.aaSlots(stride_, slotStride_);
+        R* f = f_.data();
+        std::int32_t* s = slots_.data();
+        const std::size_t n = nodes_;
+        const std::size_t fs = stride_, ss = slotStride_;
+        // First touch by the threads that will step these nodes.
+#pragma omp parallel for schedule(static)
+        for (std::size_t node = 0; node < n; ++node) {
+            #pragma GCC unroll 19
+            for (int q = 0; q < 19; ++q) f[q * fs + node] = R(0);
+            #pragma GCC unroll 19
+            for (int q = 0; q < 18; ++q) s[q * ss + node] = slots[q * ss + node];
+        }
+    }
+
+    void advance(long steps) override
+    {
+        steps += steps % 2;
+        for (long s = 0; s < steps; s += 2) {
+            evenStep();
+            oddStep();
+        }
+    }
+
+    FlowMoments moments() const override
+    {
+        double mx = 0, my = 0, mz = 0, sumSpeed = 0, maxSpeed = 0;
+        int bad = 0;
+        const R* f = f_.data();
+        const std::size_t n = nodes_, fs = stride_;
+        const auto force = p_.force;
+#pragma omp parallel for schedule(static) reduction(+ : mx, my, mz, sumSpeed, bad) reduction(max : maxSpeed)
+        for (std::size_t node = 0; node < n; ++node) {
+            std::array<R, 19> d;
+            #pragma GCC unroll 19
+            for (int q = 0; q < 19; ++q) d[q] = f[q * fs + node];
+            R rhoDev;
+            std::array<R, 3> u;
+            computeMoments(d, force, rhoDev, u);
+            const double rho = 1.0 + double(rhoDev);
+            mx += rho * double(u[0]);
+            my += rho * double(u[1]);
+            mz += rho * double(u[2]);
+            const double speed = std::sqrt(double(u[0]) * u[0] + double(u[1]) * u[1] + double(u[2]) * u[2]);
+            sumSpeed += speed;
+            maxSpeed = std::max(maxSpeed, speed);
+            if (!std::isfinite(speed) || !std::isfinite(double(rhoDev))) bad += 1;
+        }
+        FlowMoments m;
+        m.momentum = {mx, my, mz};
+        m.sumSpeed = sumSpeed;
+        m.maxSpeed = maxSpeed;
+        m.finite = bad == 0 && std::isfinite(sumSpeed);
+        return m;
+    }
+
+    void fields(std::vector<double>& velocity, std::vector<double>& density) const override
+    {
+        velocity.assign(3 * nodes_, 0.0);
+        density.assign(nodes_, 0.0);
+        const R* f = f_.data();
+        for (std::size_t node = 0; node < nodes_; ++node) {
+            std::array<R, 19> d;
+            #pragma GCC unroll 19
+            for (int q = 0; q < 19; ++q) d[q] = f[q * stride_ + node];
+            R rhoDev;
+            std::array<R, 3> u;
+            computeMoments(d, p_.force, rhoDev, u);
+            for (int a = 0; a < 3; ++a) velocity[3 * node + a] = u[a];
+            density[node] = 1.0 + double(rhoDev);
+        }
+    }
+
+    std::size_t nodeCount() const override { return nodes_; }
+    double bytesPerNode() const override
+    {
+        return static_cast<double>(19 * stride_ * sizeof(R) + 18 * slotStride_ * sizeof(std::int32_t)) /
+               static_cast<double>(nodes_);
+    }
+
+private:
+    /// Even half-step: read f_q at x, collide, write f*_q into slot opposite(q) of x (contiguous).
+    void evenStep()
+    {
+        R* __restrict f = f_.data();
+        const std::size_t n = nodes_, fs = stride_;
+        const CollisionParameters<R> p = p_;
+        constexpr std::size_t ahead = 2048 / sizeof(R);
+        constexpr std::size_t lineElements = 64 / sizeof(R);
+#pragma omp parallel for schedule(static)
+        for (std::size_t node = 0; node < n; ++node) {
+            if (node % lineElements == 0 && node + ahead < n) {
+                #pragma GCC unroll 19
+                for (int q = 0; q < 19; ++q) __builtin_prefetch(&f[q * fs + node + ahead], 1);
+            }
+            std::array<R, 19> d;
+            #pragma GCC unroll 19
+            for (int q = 0; q < 19; ++q) d[q] = f[q * fs + node];
+            collideTrt(d, p);
+            #pragma GCC unroll 19
+            for (int q = 0; q < 19; ++q) f[D3Q19::opposite(q) * fs + node] = d[q];
+        }
+    }
+
+    /// Odd half-step: gather f_q from the slot that opposite(q) of x writes to (the neighbour
+    /// x - c_q's even-step output, or x's own bounced value), collide, scatter f*_q to the slot
+    /// of q. Each node reads and writes the same 19 locations, so nodes never race.
+    void oddStep()
+    {
+        R* __restrict f = f_.data();
+        const std::int32_t* __restrict s = slots_.data();
+        const std::size_t n = nodes_, ss = slotStride_;
+        const CollisionParameters<R> p = p_;
+        // Software prefetch 2 KiB ahead on every stream: the slot lists once per cache line,
+        // and the populations that the node `ahead` places further on will gather.
+        constexpr std::size_t ahead = 2048 / sizeof(R);
+        constexpr std::size_t lineElements = 64 / sizeof(R);
+#pragma omp parallel for schedule(static)
+        for (std::size_t node = 0; node < n; ++node) {
+            if (node % lineElements == 0 && node + 2 * ahead < n) {
+                #pragma GCC unroll 19
+                for (int q = 1; q < 19; ++q) {
+                    __builtin_prefetch(&s[(q - 1) * ss + node + 2 * ahead]);
+                    __builtin_prefetch(&f[s[(q - 1) * ss + node + ahead]], 1);
+                }
+            }
+            std::array<std::int32_t, 19> slot;
+            slot[0] = static_cast<std::int32_t>(node);
+            #pragma GCC unroll 19
+            for (int q = 1; q < 19; ++q) slot[q] = s[(q - 1) * ss + node];
+            std::array<R, 19> d;
+            #pragma GCC unroll 19
+            for (int q = 0; q < 19; ++q) d[q] = f[slot[D3Q19::opposite(q)]];
+            collideTrt(d, p);
+            #pragma GCC unroll 19
+            for (int q = 0; q < 19; ++q) f[slot[q]] = d[q];
+        }
+    }
+
+    std::size_t nodes_;
+    std::size_t stride_;
+    std::size_t slotStride_;
+    CollisionParameters<R> p_;
+    AlignedBuffer<R> f_;                ///< f_q - w_q of node n at [q * stride_ + n]
+    AlignedBuffer<std::int32_t> slots_; ///< AA targets, [(q-1) * slotStride_ + n]
+};
+
+} // namespace
+
+template <class R>
+std::unique_ptr<Kernel> makeAaKernel(const SparseLattice& lattice, const CollisionParameters<double>& p)
+{
+    if (lattice.nodeCount() == 0) throw InputError("lattice has no fluid node: every cell is solid.");
+    return std::make_unique<AaKernel<R>>(lattice, p);
+}
+
+template std::unique_ptr<Kernel> makeAaKernel<float>(const SparseLattice&, const CollisionParameters<double>&);
+template std::unique_ptr<Kernel> makeAaKernel<double>(const SparseLattice&, const CollisionParameters<double>&);
+
+} // namespace packfoam::lbm

@@ -1,0 +1,124 @@
+// Body-force-driven permeability run: Darcy's law k = nu U / F with U the superficial velocity
+// (Guo-corrected momentum over all cells), convergence on the relative change of k, stability
+// checks on every check interval.
+#include "packfoam/lbm/Solver.hpp"
+
+#include "packfoam/core/Error.hpp"
+#include "packfoam/core/Log.hpp"
+#include "packfoam/lbm/Kernel.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <sstream>
+
+namespace packfoam::lbm {
+
+std::string toString(CollisionModel model) { return model == CollisionModel::Bgk ? "BGK" : "TRT"; }
+std::string toString(Precision precision) { return precision == Precision::Float ? "float" : "double"; }
+
+void checkSolverSettings(const SolverSettings& s)
+{
+    if (!(s.tau > 0.5))
+        throw InputError("tau " + formatNumber(s.tau) +
+                         " is not allowed: the viscosity (tau - 1/2)/3 must be positive; use tau > 0.5 (1 is a good choice).");
+    if (!(s.magic > 0)) throw InputError("magic " + formatNumber(s.magic) + " is not allowed; use a value > 0 (3/16 = 0.1875).");
+    if (!(s.tolerance > 0)) throw InputError("tolerance " + formatNumber(s.tolerance) + " is not allowed; use a value > 0 such as 1e-6.");
+    if (s.maxSteps < 2) throw InputError("maxSteps " + std::to_string(s.maxSteps) + " is not allowed; use at least 2.");
+    if (s.checkInterval < 2) throw InputError("checkInterval " + std::to_string(s.checkInterval) + " is not allowed; use at least 2.");
+    if (s.flowAxis < 0 || s.flowAxis > 2) throw InputError("flow axis " + std::to_string(s.flowAxis) + " is not 0, 1 or 2.");
+    if (!(s.force > 0) || !std::isfinite(s.force))
+        throw InputError("body force " + formatNumber(s.force) + " is not allowed; it must be a positive lattice force density.");
+}
+
+namespace {
+
+std::unique_ptr<Kernel> makeKernel(const LatticeGeometry& g, const std::unique_ptr<SparseLattice>& lattice,
+                                   const SolverSettings& s, const CollisionParameters<double>& p)
+{
+    if (s.kernel == KernelChoice::Reference) return makeReferenceKernel(g, p);
+    if (s.precision == Precision::Float) return makeAaKernel<float>(*lattice, p);
+    return makeAaKernel<double>(*lattice, p);
+}
+
+} // namespace
+
+LatticeSolution solveLatticePermeability(const LatticeGeometry& geometry, const SolverSettings& s)
+{
+    checkSolverSettings(s);
+    if (!geometry.periodic[s.flowAxis])
+        throw InputError("the body-force drive needs a periodic flow axis " + std::string(1, char('x' + s.flowAxis)) + ".");
+    using Clock = std::chrono::steady_clock;
+    const auto start = Clock::now();
+
+    CollisionParameters<double> p;
+    p.omegaPlus = 1.0 / s.tau;
+    p.omegaMinus = s.collision == CollisionModel::Trt ? trtOmegaMinus(s.tau, s.magic) : p.omegaPlus;
+    p.force[s.flowAxis] = s.force;
+    const double nu = (s.tau - 0.5) / 3.0;
+
+    std::unique_ptr<SparseLattice> lattice;
+    if (s.kernel == KernelChoice::Aa) lattice = std::make_unique<SparseLattice>(geometry);
+    auto kernel = makeKernel(geometry, lattice, s, p);
+
+    LatticeSolution out;
+    out.latticeNu = nu;
+    out.fluidNodes = kernel->nodeCount();
+    out.bytesPerNode = kernel->bytesPerNode();
+    const double cells = static_cast<double>(geometry.cellCount());
+    const double cs = std::sqrt(D3Q19::cs2);
+    const long interval = s.paperCriterion ? 50 : s.checkInterval + s.checkInterval % 2;
+
+    double kPrev = std::nan(""), sumPrev = std::nan("");
+    double stepSeconds = 0;
+    auto lastReport = start;
+    while (out.steps < s.maxSteps) {
+        const auto t0 = Clock::now();
+        kernel->advance(interval);
+        stepSeconds += std::chrono::duration<double>(Clock::now() - t0).count();
+        out.steps += interval;
+        const FlowMoments m = kernel->moments();
+        out.mach = m.maxSpeed / cs;
+        if (!m.finite)
+            throw NumericalError("the lattice Boltzmann run diverged (NaN or Inf) at step " + std::to_string(out.steps) +
+                                 "; nothing was written. Raise tau towards 1 or lower the forcing.");
+        if (out.mach > s.maxMach)
+            throw NumericalError("Mach number " + formatNumber(out.mach, 3) + " at step " + std::to_string(out.steps) +
+                                 " exceeds " + formatNumber(s.maxMach, 3) +
+                                 ": the flow left the Stokes regime; nothing was written. Lower the body force.");
+        out.superficialVelocity = m.momentum[s.flowAxis] / cells;
+        out.latticePermeability = nu * out.superficialVelocity / s.force;
+        out.tortuosity = m.momentum[s.flowAxis] != 0 ? m.sumSpeed / std::abs(m.momentum[s.flowAxis]) : 1;
+        out.relativeChange = std::abs(out.latticePermeability - kPrev) / std::abs(out.latticePermeability);
+        bool converged = out.relativeChange < s.tolerance;
+        if (s.paperCriterion) {
+            const double sum = std::abs(m.momentum[s.flowAxis]);
+            converged = converged && std::abs(sum - sumPrev) / sum < 1e-4;
+            sumPrev = sum;
+        }
+        kPrev = out.latticePermeability;
+        const auto now = Clock::now();
+        if (s.progress && (converged || std::chrono::duration<double>(now - lastReport).count() > 2.0)) {
+            lastReport = now;
+            const double mlups = static_cast<double>(out.fluidNodes) * out.steps / stepSeconds * 1e-6;
+            std::ostringstream line;
+            line << "step " << out.steps << ", k = " << formatNumber(out.latticePermeability, 6)
+                 << " cells^2, relative change " << formatNumber(out.relativeChange, 3) << ", "
+                 << formatNumber(mlups, 4) << " MLUPS";
+            // Time left from the geometric decay of the change towards the tolerance, else from maxSteps.
+            const double stepsLeft = static_cast<double>(s.maxSteps - out.steps);
+            line << ", at most " << formatNumber(stepsLeft * stepSeconds / out.steps, 3) << " s left";
+            info(line.str());
+        }
+        if (converged) {
+            out.converged = true;
+            break;
+        }
+    }
+    out.wallTime = std::chrono::duration<double>(Clock::now() - start).count();
+    out.mlups = stepSeconds > 0 ? static_cast<double>(out.fluidNodes) * out.steps / stepSeconds * 1e-6 : 0;
+    if (s.keepFields) kernel->fields(out.velocity, out.density);
+    return out;
+}
+
+} // namespace packfoam::lbm

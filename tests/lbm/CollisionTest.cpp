@@ -1,0 +1,119 @@
+// Tests of lbm/include/packfoam/lbm/Collision.hpp: conservation of mass and momentum, the
+// equilibrium as fixed point, Guo forcing adding exactly F to the momentum, TRT's odd rate.
+#include "packfoam/lbm/Collision.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+using namespace packfoam::lbm;
+
+namespace {
+
+struct Case {
+    const char* name;
+    double omegaPlus;
+    double omegaMinus;
+};
+
+class CollisionTest : public ::testing::TestWithParam<Case> {};
+
+std::array<double, 19> randomState(unsigned seed)
+{
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(-1e-3, 1e-3);
+    std::array<double, 19> d;
+    for (auto& v : d) v = u(rng);
+    return d;
+}
+
+std::array<double, 4> massMomentum(const std::array<double, 19>& d)
+{
+    std::array<double, 4> m{0, 0, 0, 0};
+    for (int i = 0; i < 19; ++i) {
+        m[0] += d[i];
+        for (int a = 0; a < 3; ++a) m[1 + a] += D3Q19::c[i][a] * d[i];
+    }
+    return m;
+}
+
+} // namespace
+
+TEST_P(CollisionTest, ConservesMassAndMomentum)
+{
+    const Case c = GetParam();
+    auto d = randomState(1);
+    const auto before = massMomentum(d);
+    collideTrt(d, CollisionParameters<double>{c.omegaPlus, c.omegaMinus, {0, 0, 0}});
+    const auto after = massMomentum(d);
+    for (int k = 0; k < 4; ++k) EXPECT_NEAR(after[k], before[k], 1e-17);
+}
+
+TEST_P(CollisionTest, ForceAddsItsImpulse)
+{
+    // Guo et al. (2002): sum c S_i (1 - omega/2) with u = (j + F/2)/rho gives j* = j + F.
+    const Case c = GetParam();
+    auto d = randomState(2);
+    const std::array<double, 3> force{1e-5, -2e-5, 3e-5};
+    const auto before = massMomentum(d);
+    collideTrt(d, CollisionParameters<double>{c.omegaPlus, c.omegaMinus, force});
+    const auto after = massMomentum(d);
+    EXPECT_NEAR(after[0], before[0], 1e-17);
+    for (int a = 0; a < 3; ++a) EXPECT_NEAR(after[1 + a], before[1 + a] + force[a], 1e-17);
+}
+
+TEST_P(CollisionTest, EquilibriumIsAFixedPoint)
+{
+    const Case c = GetParam();
+    const double rho = 1.002;
+    const std::array<double, 3> u{0.01, -0.02, 0.005};
+    std::array<double, 19> d;
+    const double usq = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
+    for (int i = 0; i < 19; ++i) {
+        const double cu = D3Q19::c[i][0] * u[0] + D3Q19::c[i][1] * u[1] + D3Q19::c[i][2] * u[2];
+        d[i] = D3Q19::w[i] * rho * (1 + 3 * cu + 4.5 * cu * cu - 1.5 * usq) - D3Q19::w[i];
+    }
+    const auto before = d;
+    collideTrt(d, CollisionParameters<double>{c.omegaPlus, c.omegaMinus, {0, 0, 0}});
+    for (int i = 0; i < 19; ++i) EXPECT_NEAR(d[i], before[i], 1e-16);
+}
+
+TEST_P(CollisionTest, RelaxesNonEquilibriumByOneMinusOmega)
+{
+    // A pure even (symmetric, mass- and momentum-free) perturbation decays by (1 - omega+).
+    const Case c = GetParam();
+    std::array<double, 19> d{};
+    const double e = 1e-4;
+    d[1] = d[2] = e;     // +-x
+    d[3] = d[4] = -e;    // +-y  : a traceless xx - yy stress
+    collideTrt(d, CollisionParameters<double>{c.omegaPlus, c.omegaMinus, {0, 0, 0}});
+    EXPECT_NEAR(d[1], (1 - c.omegaPlus) * e, 1e-18);
+    EXPECT_NEAR(d[3], -(1 - c.omegaPlus) * e, 1e-18);
+}
+
+TEST_P(CollisionTest, FloatAgreesWithDouble)
+{
+    const Case c = GetParam();
+    auto d = randomState(3);
+    std::array<float, 19> f;
+    for (int i = 0; i < 19; ++i) f[i] = static_cast<float>(d[i]);
+    collideTrt(d, CollisionParameters<double>{c.omegaPlus, c.omegaMinus, {0, 0, 1e-5}});
+    collideTrt(f, CollisionParameters<float>{float(c.omegaPlus), float(c.omegaMinus), {0, 0, 1e-5f}});
+    for (int i = 0; i < 19; ++i) EXPECT_NEAR(f[i], d[i], 1e-9);
+}
+
+INSTANTIATE_TEST_SUITE_P(Operators, CollisionTest,
+                         ::testing::Values(Case{"BGK_tau1", 1.0, 1.0}, Case{"BGK_tau0p6", 1 / 0.6, 1 / 0.6},
+                                           Case{"TRT_tau0p7", 1 / 0.7, trtOmegaMinus(0.7, 3.0 / 16)},
+                                           Case{"TRT_tau2", 0.5, trtOmegaMinus(2.0, 3.0 / 16)}),
+                         [](const auto& param) { return std::string(param.param.name); });
+
+TEST(Trt, MagicParameterDefinesOddRate)
+{
+    for (double tau : {0.55, 1.0, 3.0}) {
+        const double omegaMinus = trtOmegaMinus(tau, 3.0 / 16);
+        EXPECT_NEAR((tau - 0.5) * (1 / omegaMinus - 0.5), 3.0 / 16, 1e-14);
+        EXPECT_GT(omegaMinus, 0);
+        EXPECT_LT(omegaMinus, 2);
+    }
+}

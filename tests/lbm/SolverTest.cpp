@@ -1,0 +1,97 @@
+// Tests of lbm/src/Solver.cpp: refused settings, detection of NaN and of a Mach number above
+// the limit (an error, never a result), linearity in the force and convergence reporting.
+#include "packfoam/lbm/Solver.hpp"
+
+#include "packfoam/core/Error.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace packfoam;
+using namespace packfoam::lbm;
+
+namespace {
+
+LatticeGeometry slit(int width)
+{
+    return LatticeGeometry::empty({1, width, 2}, {true, false, true});
+}
+
+SolverSettings quiet()
+{
+    SolverSettings s;
+    s.progress = false;
+    return s;
+}
+
+} // namespace
+
+TEST(Solver, RefusesTauAtOrBelowHalf)
+{
+    for (double tau : {0.5, 0.3, -1.0}) {
+        SolverSettings s = quiet();
+        s.tau = tau;
+        try {
+            solveLatticePermeability(slit(4), s);
+            FAIL() << "tau " << tau << " accepted";
+        } catch (const InputError& e) {
+            EXPECT_NE(std::string(e.what()).find("tau"), std::string::npos);
+        }
+    }
+}
+
+TEST(Solver, RefusesNonPeriodicFlowAxis)
+{
+    auto g = LatticeGeometry::empty({4, 4, 4}, {true, true, false});
+    EXPECT_THROW(solveLatticePermeability(g, quiet()), InputError);
+}
+
+TEST(Solver, MachAboveLimitIsAnError)
+{
+    SolverSettings s = quiet();
+    s.force = 1e-2; // Poiseuille peak u = F w^2 / (8 nu) = 0.2 in a 8-wide slit at tau 1
+    s.maxSteps = 4000;
+    try {
+        solveLatticePermeability(slit(8), s);
+        FAIL() << "no error";
+    } catch (const NumericalError& e) {
+        EXPECT_NE(std::string(e.what()).find("Mach"), std::string::npos) << e.what();
+    }
+}
+
+TEST(Solver, DivergenceIsAnError)
+{
+    SolverSettings s = quiet();
+    s.tau = 0.5001;
+    s.collision = CollisionModel::Bgk;
+    s.force = 5e-3;
+    s.maxMach = 1e300; // let it blow up to see the NaN check
+    s.maxSteps = 20000;
+    auto g = LatticeGeometry::empty({6, 6, 6}, {true, true, true});
+    g.solid[g.index(3, 3, 3)] = 1;
+    EXPECT_THROW(solveLatticePermeability(g, s), NumericalError);
+}
+
+TEST(Solver, PermeabilityIsIndependentOfForceInStokesFlow)
+{
+    SolverSettings s = quiet();
+    s.tolerance = 1e-10;
+    s.force = 1e-7;
+    const auto a = solveLatticePermeability(slit(6), s);
+    s.force = 1e-5;
+    const auto b = solveLatticePermeability(slit(6), s);
+    ASSERT_TRUE(a.converged);
+    ASSERT_TRUE(b.converged);
+    EXPECT_NEAR(a.latticePermeability / b.latticePermeability, 1, 1e-8);
+    EXPECT_GT(a.mlups, 0);
+    EXPECT_GT(b.superficialVelocity, a.superficialVelocity * 50);
+}
+
+TEST(Solver, UnconvergedRunSaysSo)
+{
+    SolverSettings s = quiet();
+    s.maxSteps = 20;
+    s.checkInterval = 10;
+    const auto r = solveLatticePermeability(slit(16), s);
+    EXPECT_FALSE(r.converged);
+    EXPECT_EQ(r.steps, 20);
+}

@@ -1,0 +1,15 @@
+# packfoam::foam — drives OpenFOAM's executables: poreMesh (pore-space STL, blockMeshDict,
+# snappyHexMeshDict, the case from foamCase/) and foamPermeability (k from simpleFoam output).
+file(GLOB foam_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(packfoam_foam ${foam_sources})
+add_library(packfoam::foam ALIAS packfoam_foam)
+target_include_directories(packfoam_foam PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(packfoam_foam PUBLIC packfoam::core PRIVATE packfoam_warnings)
+# The template case is found beside the sources unless PACKFOAM_FOAM_TEMPLATE points elsewhere.
+target_compile_definitions(packfoam_foam PRIVATE
+  PACKFOAM_FOAM_TEMPLATE_DIR="${PROJECT_SOURCE_DIR}/foamCase")
+
+add_executable(poreMesh apps/poreMesh.cpp)
+target_link_libraries(poreMesh PRIVATE packfoam::foam packfoam_warnings)
+add_executable(foamPermeability apps/foamPermeability.cpp)
+target_link_libraries(foamPermeability PRIVATE packfoam::foam packfoam_warnings)

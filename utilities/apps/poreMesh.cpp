@@ -1,0 +1,21 @@
+// poreMesh: writes the OpenFOAM case that meshes a packing's pore space (and meshes it with -run).
+#include "packfoam/core/AppArgs.hpp"
+#include "packfoam/foam/PoreMesh.hpp"
+
+int main(int argc, char** argv)
+{
+    CLI::App app{"poreMesh: the OpenFOAM case for Stokes flow through a packing's pore space.\n"
+                 "Reads <case>/constant/packing.csv and <case>/system/poreMeshDict; writes constant/triSurface/pores.stl,\n"
+                 "system/{blockMeshDict,snappyHexMeshDict,driveSettings} and the template case (0, constant, system).\n"
+                 "Then 'blockMesh; snappyHexMesh -overwrite; simpleFoam; foamPermeability' gives k.",
+                 "poreMesh"};
+    packfoam::foam::PoreMeshOptions options;
+    packfoam::addCaseOptions(app, options.caseOptions);
+    app.add_flag("--run", options.run, "also run blockMesh, snappyHexMesh -overwrite and checkMesh (log.<app> each)");
+    app.add_option("--parallel", options.parallel, "decompose for N ranks (decomposePar, method simple) after meshing")
+        ->check(CLI::Range(1, 4096));
+    app.add_option("--export", options.exports, "write the mesh as fluent, star, vtk or ensight (repeatable)")
+        ->check(CLI::IsMember({"fluent", "star", "vtk", "ensight"}));
+    app.add_option("--template", options.templateDir, "template case instead of packFoam's foamCase/");
+    return packfoam::runApp(app, argc, argv, [&] { packfoam::foam::poreMesh(options); });
+}

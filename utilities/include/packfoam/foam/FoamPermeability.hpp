@@ -1,0 +1,67 @@
+// foamPermeability: Darcy permeability from a simpleFoam run, k = nu Q L / (A dp)
+// (Darcy 1856; simpleFoam's p is kinematic, p/rho), with the flow rate's steadiness and
+// the residuals as convergence checks; writes postProcessing/foamPermeability/permeability.json.
+#pragma once
+
+#include "packfoam/core/AppArgs.hpp"
+#include "packfoam/core/Json.hpp"
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace packfoam::foam {
+
+/// One column of an OpenFOAM function-object .dat file against time (iteration).
+struct TimeSeries {
+    std::vector<double> time;
+    std::vector<double> value;
+    bool empty() const { return time.empty(); }
+    double last() const { return value.back(); }
+};
+
+/// Reads column `column` (0 = time) of postProcessing/<name>/<startTime>/<file>, merging the
+/// start-time folders of restarted runs (later starts replace overlapping times).
+/// IoError when there is no such file.
+TimeSeries readFunctionObjectSeries(const std::filesystem::path& caseDir, const std::string& name,
+                                    const std::string& file, int column = 1);
+
+/// Relative change |Q(end) - Q(end - window)| / |Q(end)| of a series over its last `window`
+/// iterations; +inf when the series is shorter than the window.
+double relativeChange(const TimeSeries& series, int window);
+
+/// k in mesh units: nu * Q * L / (A * dp).
+double darcyPermeability(double nu, double flowRate, double length, double area, double pressureDrop);
+
+/// Computes k from the case's output and writes permeability.json; `wallTime` < 0 means
+/// "read ClockTime from log.simpleFoam". Warns (and writes converged false) when the flow rate
+/// is not steady or the residuals did not fall; NumericalError for a non-finite or negative k.
+Json computeFoamPermeability(const std::filesystem::path& caseDir, double wallTime = -1);
+
+/// Runs simpleFoam in the case, serial or on `ranks` ranks (decomposePar, mpirun,
+/// reconstructPar), each logged to log.<app>. Returns the wall time [s].
+double runSimpleFoam(const std::filesystem::path& caseDir, int ranks);
+
+/// Richardson extrapolation and the grid convergence index of three solutions (Roache 1994;
+/// Celik et al. 2008, J. Fluids Eng. 130, 078001, with the iteration for unequal ratios).
+struct GridConvergence {
+    double order = 0;        ///< observed order p
+    double extrapolated = 0; ///< f at zero cell size
+    double gciFine = 0;      ///< 1.25 |(f2 - f1)/f1| / (r21^p - 1), relative
+};
+
+/// fine, medium, coarse values at cell sizes h1 < h2 < h3. NumericalError when the three do
+/// not converge monotonically (the order is then undefined).
+GridConvergence gridConvergence(double fine, double medium, double coarse, double h1, double h2, double h3);
+
+/// Options of the foamPermeability app.
+struct FoamPermeabilityOptions {
+    CaseOptions caseOptions;
+    bool run = false;
+    int parallel = 1;
+};
+
+/// The foamPermeability application.
+void foamPermeability(const FoamPermeabilityOptions& options);
+
+} // namespace packfoam::foam

@@ -1,0 +1,150 @@
+// poreMesh: from constant/packing.csv and system/poreMeshDict to a complete OpenFOAM case
+// for Stokes flow through the pore space (pores.stl, blockMeshDict, snappyHexMeshDict, the
+// foamCase/ template), the choice of locationInMesh, the meshing runs and the mesh-loss report.
+#pragma once
+
+#include "packfoam/core/AppArgs.hpp"
+#include "packfoam/core/Dictionary.hpp"
+#include "packfoam/core/Json.hpp"
+#include "packfoam/core/Packing.hpp"
+
+#include <array>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace packfoam::foam {
+
+enum class Sides { wall, symmetry, cyclic };
+enum class Drive { pressure, bodyForce };
+enum class Contacts { raw, shrink, grow };
+
+/// system/poreMeshDict. Every key, its type, unit, default and range:
+///   flowDirection  x|y|z                     default z
+///   sides          wall|symmetry|cyclic      default wall (cyclic needs those axes periodic)
+///   drive          pressure|bodyForce        default bodyForce when the packing is periodic
+///                                            along the flow and buffer is 0, else pressure
+///   background     integer in [4, 1000]      hex cells along the longest box edge; default 32
+///   surfaceLevel   (min max), 0 <= min <= max <= 6   snappy refinement at the spheres; (0 0)
+///   contacts       raw | shrink F | grow F   F in [0.9, 1) / (1, 1.1]: radii times F, a model
+///                                            change of several percent in k; default raw
+///   buffer         number in [0, 10]         empty inlet/outlet sections, as a fraction of
+///                                            the box edge along the flow; default 0
+///   sphereRefinement integer in [1, 6]       icosphere level of pores.stl; default from the
+///                                            finest cell size
+///   flowRateTolerance number in (0, 1e-2]    relative flow-rate change that ends simpleFoam;
+///                                            default 1e-6: its window mean against the current
+///                                            value; the change over the window is ~10x that
+///   flowRateWindow integer in [10, 10000]    default 100
+///   maxIterations  integer in [100, 1e6]     simpleFoam's cap; default 20000
+struct PoreMeshSettings {
+    int flowAxis = 2;
+    Sides sides = Sides::wall;
+    std::optional<Drive> drive;     ///< not given: chosen from the packing
+    int background = 32;
+    std::array<int, 2> surfaceLevel{0, 0};
+    Contacts contacts = Contacts::raw;
+    double contactFactor = 1.0;
+    double buffer = 0.0;
+    std::optional<int> sphereRefinement;
+    double flowRateTolerance = 1e-6;
+    int flowRateWindow = 100;
+    int maxIterations = 20000;
+    std::string source = "poreMeshDict"; ///< file name for messages
+};
+
+/// Reads and checks the dictionary (InputError with file:line, key, value and the fix).
+PoreMeshSettings readPoreMeshSettings(const Dictionary& dict);
+
+/// What the pore-space analysis of the packing found (a voxel grid of the box).
+struct PoreSpace {
+    std::array<int, 3> voxels{};       ///< grid size
+    double voxelSize = 0;              ///< [same unit as the packing]
+    int components = 0;                ///< connected fluid regions (6-connected; periodic wrap on cyclic axes)
+    double largestFraction = 0;        ///< fluid volume of the largest region / all fluid volume
+    double pocketFraction = 0;         ///< fluid volume outside the largest region / box volume
+    bool percolates = false;           ///< the largest region touches the inlet and the outlet face
+    Vec3 location;                     ///< chosen point: in the largest region, outside every sphere
+    double clearance = 0;              ///< distance from location to the nearest sphere or face
+};
+
+/// The effective packing poreMesh meshes: radii times the contact factor.
+Packing effectivePacking(const Packing& packing, const PoreMeshSettings& settings);
+
+/// Voxelises the box (about `resolution` voxels along the longest edge), labels the connected
+/// fluid regions and picks locationInMesh in the largest one at the point of largest clearance
+/// among a deterministic sample; `wrap` says which axes connect through periodic faces.
+PoreSpace analysePoreSpace(const Packing& packing, std::array<bool, 3> wrap, int flowAxis, int resolution);
+
+/// Distance from p to the nearest sphere surface (negative inside a sphere), minimum image
+/// on periodic axes.
+double sphereClearance(const Packing& packing, const Vec3& p);
+
+/// The derived geometry of a case, in mesh units (lengths divided by lengthScale).
+struct CaseGeometry {
+    double lengthScale = 1;     ///< [m] the packing's longest box edge
+    Vec3 lower, upper;          ///< mesh box, buffers included
+    std::array<int, 3> cells{}; ///< background cells per axis
+    double flowLength = 0;      ///< extent along the flow (buffers included)
+    double crossSection = 0;    ///< area normal to the flow
+    double porosity = 0;        ///< of the meshed box (buffers are fluid)
+    Drive drive = Drive::pressure;
+    double pressureDrop = 1;    ///< kinematic, drive pressure
+    double bodyForce = 1;       ///< kinematic pressure gradient, drive bodyForce
+    double flowRateEstimate = 0;///< Kozeny-Carman guess, sets the absolute stopping tolerance
+    int sphereRefinement = 3;
+    Vec3 locationInMesh;
+};
+
+/// Computes the mesh box, cell counts, drive and the stopping scale for a packing.
+CaseGeometry caseGeometry(const Packing& packing, const PoreMeshSettings& settings);
+
+/// Writes the complete case into caseDir: the template (0.orig, 0, constant, system) from
+/// `templateDir`, constant/triSurface/pores.stl, system/{blockMeshDict, snappyHexMeshDict,
+/// driveSettings, decomposeParDict}, constant/fvOptions for a body force, and
+/// postProcessing/poreMesh/case.json (what foamPermeability reads). Returns case.json's content.
+Json writePoreMeshCase(const std::filesystem::path& caseDir, const Packing& packing,
+                       const PoreMeshSettings& settings, const std::filesystem::path& templateDir,
+                       int ranks = 1);
+
+/// What checkMesh said.
+struct CheckMeshSummary {
+    long cells = 0;
+    double totalVolume = 0;
+    int regions = 0;
+    int failedChecks = 0;
+    bool ok = false;
+};
+
+/// Parses a checkMesh log ("cells:", "Total volume =", "Number of regions:", "Mesh OK.").
+CheckMeshSummary parseCheckMeshLog(const std::string& text);
+
+/// Runs blockMesh, snappyHexMesh -overwrite and checkMesh in the case (log.<app> each),
+/// then decomposePar when ranks > 1; throws if a step fails, if the mesh has several
+/// regions, if checkMesh rejects it, or if its fluid volume is far from the packing's
+/// porosity (the locationInMesh trap). Returns the report, also written to
+/// postProcessing/poreMesh/mesh.json.
+Json runPoreMeshing(const std::filesystem::path& caseDir, int ranks = 1);
+
+/// Writes the mesh for another code: "fluent" (foamMeshToFluent), "star" (foamToStarMesh),
+/// "vtk" (foamToVTK), "ensight" (foamToEnsight). InputError for another name.
+void exportMesh(const std::filesystem::path& caseDir, const std::string& format);
+
+/// Options of the poreMesh app.
+struct PoreMeshOptions {
+    CaseOptions caseOptions;
+    bool run = false;
+    int parallel = 1;
+    std::vector<std::string> exports;
+    std::filesystem::path templateDir; ///< empty: the built-in foamCase/
+};
+
+/// The foamCase/ folder: $PACKFOAM_FOAM_TEMPLATE when set, else the source tree's.
+std::filesystem::path defaultTemplateDir();
+
+/// The poreMesh application: reads the dictionary and packing, writes the case, meshes
+/// with -run, exports with -export, prints a summary.
+void poreMesh(const PoreMeshOptions& options);
+
+} // namespace packfoam::foam

@@ -1,0 +1,307 @@
+// foamPermeability: Darcy's law k = nu Q L / (A dp) from simpleFoam's outlet flow rate and
+// the inlet/outlet pressures (or k = nu Q / (A G) for a body force G in a periodic cell),
+// convergence checks, permeability.json; and the serial/parallel simpleFoam driver.
+#include "packfoam/foam/FoamPermeability.hpp"
+
+#include "packfoam/core/AtomicFile.hpp"
+#include "packfoam/core/Dictionary.hpp"
+#include "packfoam/core/Error.hpp"
+#include "packfoam/core/Log.hpp"
+#include "packfoam/foam/FoamRunner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <regex>
+#include <sstream>
+
+namespace packfoam::foam {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+bool parseNumber(const std::string& s, double& out)
+{
+    char* end = nullptr;
+    out = std::strtod(s.c_str(), &end);
+    return end != s.c_str() && *end == '\0';
+}
+
+/// Start-time folders of postProcessing/<name>, in increasing time.
+std::vector<std::pair<double, fs::path>> startFolders(const fs::path& dir)
+{
+    std::vector<std::pair<double, fs::path>> out;
+    if (!fs::is_directory(dir)) return out;
+    for (const auto& e : fs::directory_iterator(dir)) {
+        double t = 0;
+        if (e.is_directory() && parseNumber(e.path().filename().string(), t)) out.emplace_back(t, e.path());
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+/// Column index of `name` in the last '#' header line of a .dat file; -1 when absent.
+int headerColumn(const std::string& text, const std::string& name)
+{
+    std::istringstream in(text);
+    std::string line, header;
+    while (std::getline(in, line))
+        if (!line.empty() && line[0] == '#') header = line; else if (!line.empty()) break;
+    std::istringstream words(header.substr(std::min<std::size_t>(1, header.size())));
+    std::string w;
+    for (int c = 0; words >> w; ++c)
+        if (w == name) return c;
+    return -1;
+}
+
+TimeSeries readSeries(const fs::path& caseDir, const std::string& name, const std::string& file,
+                      const std::string& columnName, int column)
+{
+    const fs::path dir = caseDir / "postProcessing" / name;
+    const auto starts = startFolders(dir);
+    std::map<double, double> merged;
+    bool any = false;
+    for (const auto& [start, folder] : starts) {
+        const fs::path f = folder / file;
+        if (!fs::is_regular_file(f)) continue;
+        any = true;
+        const std::string text = readTextFile(f);
+        int col = column;
+        if (!columnName.empty()) {
+            col = headerColumn(text, columnName);
+            if (col < 0) throw IoError(f.string() + " has no column '" + columnName + "'.");
+        }
+        merged.erase(merged.lower_bound(start), merged.end());
+        std::istringstream in(text);
+        std::string line;
+        while (std::getline(in, line)) {
+            if (line.empty() || line[0] == '#') continue;
+            std::istringstream words(line);
+            std::vector<std::string> w;
+            for (std::string x; words >> x;) w.push_back(x);
+            double t = 0, v = 0;
+            if (static_cast<int>(w.size()) <= col || !parseNumber(w[0], t) || !parseNumber(w[static_cast<std::size_t>(col)], v))
+                continue;
+            merged[t] = v;
+        }
+    }
+    if (!any)
+        throw IoError("no " + file + " under " + dir.string() + ": run simpleFoam with the template's controlDict "
+                      "(function object '" + name + "') first, e.g. foamPermeability -run -case " + caseDir.string() + ".");
+    TimeSeries s;
+    for (const auto& [t, v] : merged) {
+        s.time.push_back(t);
+        s.value.push_back(v);
+    }
+    return s;
+}
+
+long cellsFromOwner(const fs::path& caseDir)
+{
+    const fs::path owner = caseDir / "constant" / "polyMesh" / "owner";
+    if (!fs::is_regular_file(owner)) return 0;
+    std::string head(2048, '\0');
+    {
+        std::ifstream in(owner, std::ios::binary);
+        in.read(head.data(), static_cast<std::streamsize>(head.size()));
+        head.resize(static_cast<std::size_t>(in.gcount()));
+    }
+    std::smatch m;
+    if (std::regex_search(head, m, std::regex(R"(nCells:\s*(\d+))"))) return std::stol(m[1]);
+    return 0;
+}
+
+double clockTimeFromLog(const fs::path& log)
+{
+    if (!fs::is_regular_file(log)) return 0;
+    const std::string text = readTextFile(log);
+    static const std::regex re(R"(ClockTime = ([0-9.eE+-]+) s)");
+    double t = 0;
+    for (auto it = std::sregex_iterator(text.begin(), text.end(), re); it != std::sregex_iterator(); ++it)
+        t = std::stod((*it)[1]);
+    return t;
+}
+
+} // namespace
+
+TimeSeries readFunctionObjectSeries(const fs::path& caseDir, const std::string& name, const std::string& file, int column)
+{
+    return readSeries(caseDir, name, file, "", column);
+}
+
+double relativeChange(const TimeSeries& series, int window)
+{
+    const auto n = series.value.size();
+    if (window <= 0 || n <= static_cast<std::size_t>(window)) return std::numeric_limits<double>::infinity();
+    const double last = series.value[n - 1];
+    const double before = series.value[n - 1 - static_cast<std::size_t>(window)];
+    return std::abs(last - before) / std::max(std::abs(last), std::numeric_limits<double>::min());
+}
+
+double darcyPermeability(double nu, double flowRate, double length, double area, double pressureDrop)
+{
+    return nu * flowRate * length / (area * pressureDrop);
+}
+
+GridConvergence gridConvergence(double f1, double f2, double f3, double h1, double h2, double h3)
+{
+    if (!(h1 < h2 && h2 < h3))
+        throw InputError("gridConvergence: cell sizes must grow from fine to coarse; got " + formatNumber(h1) + ", " +
+                         formatNumber(h2) + ", " + formatNumber(h3) + ".");
+    const double e21 = f2 - f1, e32 = f3 - f2;
+    if (e21 == 0 || e32 == 0 || e32 / e21 <= 0)
+        throw NumericalError("gridConvergence: the solutions " + formatNumber(f3) + ", " + formatNumber(f2) + ", " +
+                             formatNumber(f1) + " do not converge monotonically; refine further.");
+    const double r21 = h2 / h1, r32 = h3 / h2;
+    double p = std::log(e32 / e21) / std::log(r21);
+    for (int it = 0; it < 100; ++it) { // Celik et al. (2008), eqs. 3-5, s = +1
+        const double q = std::log((std::pow(r21, p) - 1) / (std::pow(r32, p) - 1));
+        const double next = std::abs(std::log(std::abs(e32 / e21)) + q) / std::log(r21);
+        if (std::abs(next - p) < 1e-12) { p = next; break; }
+        p = next;
+    }
+    GridConvergence g;
+    g.order = p;
+    g.extrapolated = (std::pow(r21, p) * f1 - f2) / (std::pow(r21, p) - 1);
+    g.gciFine = 1.25 * std::abs(e21 / f1) / (std::pow(r21, p) - 1);
+    return g;
+}
+
+Json computeFoamPermeability(const fs::path& caseDir, double wallTime)
+{
+    const Json info_ = readJson(caseDir / "postProcessing" / "poreMesh" / "case.json");
+    const Dictionary transport = Dictionary::readFile(caseDir / "constant" / "transportProperties");
+    const double nu = transport.getScalar("nu", Range::positive());
+
+    const TimeSeries q = readSeries(caseDir, "flowRate", "surfaceFieldValue.dat", "sum(phi)", 1);
+    const std::string drive = info_.at("drive");
+    const double length = info_.at("flowLength");
+    const double area = info_.at("crossSection");
+    double pressureGradient = 0, pressureDrop = 0;
+    if (drive == "pressure") {
+        const TimeSeries pin = readSeries(caseDir, "inletPressure", "surfaceFieldValue.dat", "areaAverage(p)", 1);
+        const TimeSeries pout = readSeries(caseDir, "outletPressure", "surfaceFieldValue.dat", "areaAverage(p)", 1);
+        pressureDrop = pin.last() - pout.last();
+        pressureGradient = pressureDrop / length;
+    } else {
+        pressureGradient = info_.at("bodyForce");
+        pressureDrop = pressureGradient * length;
+    }
+    const double flowRate = q.last();
+    const double kMesh = darcyPermeability(nu, flowRate, length, area, pressureDrop);
+    const double lengthScale = info_.at("lengthScale");
+    const double k = kMesh * lengthScale * lengthScale;
+    if (!std::isfinite(k) || k <= 0)
+        throw NumericalError("simpleFoam's flow rate " + formatNumber(flowRate) + " at pressure drop " +
+                             formatNumber(pressureDrop) + " gives k = " + formatNumber(k) +
+                             "; the run diverged or flows backwards; see " + (caseDir / "log.simpleFoam").string() + ".");
+
+    const int window = info_.value("flowRateWindow", 100);
+    const double tolerance = info_.value("flowRateTolerance", 1e-6);
+    const double change = relativeChange(q, window);
+    // The stopping test compares the window's mean with the current value (measured: the change
+    // over the whole window is 5-10x that), so 100x the tolerance means a settled flow rate.
+    const double allowed = 100 * tolerance;
+    const bool steady = change <= allowed;
+    double pResidual = std::numeric_limits<double>::quiet_NaN();
+    bool residualsFell = true;
+    try {
+        const TimeSeries pr = readSeries(caseDir, "residuals", "solverInfo.dat", "p_initial", 1);
+        pResidual = pr.last();
+        residualsFell = pResidual < 1e-3;
+    } catch (const IoError&) {
+        // Residuals are a secondary check; without the function object only the flow rate counts.
+    }
+    const bool converged = steady && residualsFell;
+    if (!converged)
+        warning("simpleFoam did not converge: the flow rate changed by " + formatNumber(change, 3) + " (relative) over the last " +
+                std::to_string(window) + " iterations (allowed " + formatNumber(allowed, 3) + ")" +
+                (residualsFell ? std::string() : ", and the p residual is still " + formatNumber(pResidual, 3)) +
+                "; k = " + formatNumber(k, 4) + " m^2 is written with converged false. Raise maxIterations in "
+                "poreMeshDict or check " + (caseDir / "log.simpleFoam").string() + ".");
+
+    long cells = cellsFromOwner(caseDir);
+    if (cells == 0 && fs::is_regular_file(caseDir / "postProcessing" / "poreMesh" / "mesh.json"))
+        cells = readJson(caseDir / "postProcessing" / "poreMesh" / "mesh.json").value("cells", 0L);
+    if (wallTime < 0) wallTime = clockTimeFromLog(caseDir / "log.simpleFoam");
+
+    Json j;
+    j["permeability"] = k;
+    j["porosity"] = info_.at("porosity");
+    j["converged"] = converged;
+    j["wallTime"] = wallTime;
+    j["method"] = "openfoam-simpleFoam";
+    j["cells"] = cells;
+    j["iterations"] = static_cast<long>(std::lround(q.time.back()));
+    j["permeabilityPerLengthScale2"] = kMesh;
+    j["lengthScale"] = lengthScale;
+    j["drive"] = drive;
+    j["flowRate"] = flowRate;
+    j["pressureGradient"] = pressureGradient;
+    j["flowRateRelativeChange"] = std::isfinite(change) ? change : 1.0;
+    if (std::isfinite(pResidual)) j["pResidual"] = pResidual;
+    j["background"] = info_.at("background");
+    j["surfaceLevel"] = info_.at("surfaceLevel");
+    j["contacts"] = info_.at("contacts");
+    j["contactFactor"] = info_.at("contactFactor");
+    writeJson(caseDir / "postProcessing" / "foamPermeability" / "permeability.json", j);
+    return j;
+}
+
+double runSimpleFoam(const fs::path& caseDir, int ranks)
+{
+    if (ranks < 1) throw InputError("-parallel " + std::to_string(ranks) + ": the number of ranks must be >= 1.");
+    requireOpenFoam(ranks > 1 ? std::vector<std::string>{"simpleFoam", "decomposePar", "reconstructPar", "mpirun"}
+                              : std::vector<std::string>{"simpleFoam"});
+    if (!fs::is_regular_file(caseDir / "constant" / "polyMesh" / "owner"))
+        throw IoError("no mesh in " + (caseDir / "constant" / "polyMesh").string() + "; run poreMesh -run -case " +
+                      caseDir.string() + " first.");
+    // A fresh run: earlier iterations and their function-object output would mix in.
+    for (const auto& e : fs::directory_iterator(caseDir)) {
+        double t = 0;
+        const std::string name = e.path().filename().string();
+        if (e.is_directory() && parseNumber(name, t) && t > 0) fs::remove_all(e.path());
+        if (e.is_directory() && name.rfind("processor", 0) == 0) fs::remove_all(e.path());
+    }
+    for (const char* fo : {"flowRate", "inletPressure", "outletPressure", "residuals", "steadyFlowRate"})
+        fs::remove_all(caseDir / "postProcessing" / fo);
+    if (!fs::is_directory(caseDir / "0")) fs::copy(caseDir / "0.orig", caseDir / "0", fs::copy_options::recursive);
+
+    double wall = 0;
+    if (ranks == 1) {
+        wall = runFoam(caseDir, {"simpleFoam", {}, "", 1}).wallSeconds;
+    } else {
+        const Json c = readJson(caseDir / "postProcessing" / "poreMesh" / "case.json");
+        const int flowAxis = std::string(c.at("flowDirection"))[0] - 'x';
+        std::array<int, 3> n{1, 1, 1};
+        n[(flowAxis + 1) % 3] = ranks;
+        std::ostringstream d;
+        d << "FoamFile\n{\n    version 2.0;\n    format ascii;\n    class dictionary;\n    object decomposeParDict;\n}\n"
+          << "// Written by foamPermeability -parallel " << ranks << ": geometric decomposition.\n"
+          << "numberOfSubdomains " << ranks << ";\nmethod simple;\ncoeffs\n{\n    n (" << n[0] << ' ' << n[1] << ' '
+          << n[2] << ");\n    delta 0.001;\n}\n";
+        writeTextFile(caseDir / "system" / "decomposeParDict", d.str());
+        runFoam(caseDir, {"decomposePar", {"-force"}, "", 1});
+        wall = runFoam(caseDir, {"simpleFoam", {}, "log.simpleFoam", ranks}).wallSeconds;
+        runFoam(caseDir, {"reconstructPar", {"-latestTime"}, "", 1});
+    }
+    return wall;
+}
+
+void foamPermeability(const FoamPermeabilityOptions& options)
+{
+    const fs::path caseDir = options.caseOptions.caseDir;
+    double wall = -1;
+    if (options.run) wall = runSimpleFoam(caseDir, options.parallel);
+    const Json j = computeFoamPermeability(caseDir, wall);
+    info("foamPermeability: k = " + formatNumber(j["permeability"].get<double>(), 6) + " m^2 (" +
+         formatNumber(j["permeabilityPerLengthScale2"].get<double>(), 6) + " L^2), porosity " +
+         formatNumber(j["porosity"].get<double>(), 5) + ", " + std::to_string(j["cells"].get<long>()) + " cells, " +
+         std::to_string(j["iterations"].get<long>()) + " iterations, " + formatNumber(j["wallTime"].get<double>(), 4) +
+         " s, converged " + (j["converged"].get<bool>() ? "yes" : "no") + "; wrote " +
+         (caseDir / "postProcessing" / "foamPermeability" / "permeability.json").string());
+}
+
+} // namespace packfoam::foam

@@ -1,0 +1,72 @@
+// Reading and checking system/poreMeshDict (keys documented in PoreMesh.hpp).
+#include "packfoam/core/Error.hpp"
+#include "packfoam/core/Log.hpp"
+#include "packfoam/foam/PoreMesh.hpp"
+
+namespace packfoam::foam {
+
+namespace {
+
+std::string formatLevel(const std::vector<double>& level)
+{
+    return "(" + formatNumber(level[0]) + " " + formatNumber(level[1]) + ")";
+}
+
+} // namespace
+
+PoreMeshSettings readPoreMeshSettings(const Dictionary& dict)
+{
+    PoreMeshSettings s;
+    s.source = dict.source();
+    const std::string flow = dict.getChoice("flowDirection", {"x", "y", "z"}, "z");
+    s.flowAxis = flow[0] - 'x';
+    const std::string sides = dict.getChoice("sides", {"wall", "symmetry", "cyclic"}, "wall");
+    s.sides = sides == "wall" ? Sides::wall : sides == "symmetry" ? Sides::symmetry : Sides::cyclic;
+    if (dict.found("drive"))
+        s.drive = dict.getChoice("drive", {"pressure", "bodyForce"}) == "pressure" ? Drive::pressure : Drive::bodyForce;
+    s.background = static_cast<int>(dict.getIntOr("background", 32, Range::closed(4, 1000)));
+
+    if (dict.found("surfaceLevel")) {
+        const auto level = dict.getScalarList("surfaceLevel", 2);
+        for (double l : level)
+            if (l != static_cast<int>(l) || l < 0 || l > 6)
+                dict.fail("surfaceLevel", "needs two whole numbers in [0, 6] as (min max), e.g. (1 1); found " +
+                                              formatLevel(level));
+        if (level[0] > level[1])
+            dict.fail("surfaceLevel", "must be (min max) with min <= max; found " + formatLevel(level) +
+                                          "; swap the two numbers.");
+        s.surfaceLevel = {static_cast<int>(level[0]), static_cast<int>(level[1])};
+    }
+
+    if (dict.found("contacts")) {
+        const auto& v = dict.values("contacts");
+        const std::string mode = v.empty() || !v[0].isWord() ? std::string() : v[0].text;
+        if (mode == "raw" && v.size() == 1) {
+            s.contacts = Contacts::raw;
+        } else if ((mode == "shrink" || mode == "grow") && v.size() == 2 && v[1].isNumber()) {
+            s.contacts = mode == "shrink" ? Contacts::shrink : Contacts::grow;
+            s.contactFactor = v[1].number;
+            const bool inRange = mode == "shrink" ? (s.contactFactor >= 0.9 && s.contactFactor < 1)
+                                                  : (s.contactFactor > 1 && s.contactFactor <= 1.1);
+            if (!inRange)
+                dict.fail("contacts", mode + " " + v[1].text + " is out of range: the radius factor of " + mode +
+                                          " must be in " + (mode == "shrink" ? "[0.9, 1)" : "(1, 1.1]") +
+                                          ", e.g. '" + mode + (mode == "shrink" ? " 0.99" : " 1.01") + ";'.");
+        } else {
+            dict.fail("contacts", "must be 'raw', 'shrink F' (F in [0.9, 1)) or 'grow F' (F in (1, 1.1]); found " +
+                                      (v.empty() ? std::string("nothing") : v[0].describe()) +
+                                      ". raw meshes touching spheres cleanly; use it unless you mean to change the model.");
+        }
+    }
+    s.buffer = dict.getScalarOr("buffer", 0.0, Range::closed(0, 10));
+    if (dict.found("sphereRefinement"))
+        s.sphereRefinement = static_cast<int>(dict.getInt("sphereRefinement", Range::closed(1, 6)));
+    s.flowRateTolerance = dict.getScalarOr("flowRateTolerance", 1e-6, Range{0, 1e-2, true, false});
+    s.flowRateWindow = static_cast<int>(dict.getIntOr("flowRateWindow", 100, Range::closed(10, 10000)));
+    s.maxIterations = static_cast<int>(dict.getIntOr("maxIterations", 20000, Range::closed(100, 1e6)));
+    dict.warnUnused({"flowDirection", "sides", "drive", "background", "surfaceLevel", "contacts", "buffer",
+                     "sphereRefinement", "flowRateTolerance", "flowRateWindow", "maxIterations"});
+    return s;
+}
+
+} // namespace packfoam::foam
