@@ -116,7 +116,6 @@ void appendMesh(TriangleMesh& into, const TriangleMesh& part)
                          "triangles, more than binary STL holds; lower the refinement.");
     const auto shift = static_cast<std::uint32_t>(into.vertices.size());
     into.vertices.insert(into.vertices.end(), part.vertices.begin(), part.vertices.end());
-    into.triangles.reserve(into.triangles.size() + part.triangles.size());
     for (const auto& [a, b, c] : part.triangles)
         into.triangles.push_back({a + shift, b + shift, c + shift});
 }

@@ -25,7 +25,7 @@ namespace {
 static double envOr(const char* k, double d) { const char* v = std::getenv(k); return v ? std::atof(v) : d; }
 static const double growOverlap = envOr("GO", 2e-3);
 static const double growStep = envOr("GS", 1e-3);
-constexpr double startFraction = 0.25; // loose start of the growth
+static const double startFraction = envOr("SF", 0.25);
 constexpr double checkInflation = 1e-6; // success: no overlap at radii times (1 + this)
 constexpr double pushInflation = 1e-4;  // the final relaxation runs at radii times (1 + this)
 constexpr double skin = 0.3;            // Verlet skin, in mean radii
@@ -284,6 +284,13 @@ private:
     void fire()
     {
         const std::size_t n = r_.size();
+        static const double gd = envOr("GD", 0);
+        if (gd > 0) {
+            for (int k = 0; k < 3; ++k)
+                for (std::size_t i = 0; i < n; ++i)
+                    x_[k][i] += gd * f_[k][i];
+            return;
+        }
         double power = 0, vv = 0, ff = 0;
         for (int k = 0; k < 3; ++k)
             for (std::size_t i = 0; i < n; ++i) {
@@ -354,7 +361,7 @@ GrowthOutcome grow(Relaxer& system, double start, double target, const DensifyCo
         const double measure = useMean ? (sw.contacts ? sw.sumOverlap / sw.contacts : 0) : sw.maxOverlap;
         if (measure < growOverlap && scale < finalScale)
             scale = std::min(finalScale, scale * (1 + growStep));
-        if (std::getenv("DBG") && out.sweeps % 500 == 0) std::fprintf(stderr, "sweep %ld phi %.4f maxov %.2e\n", out.sweeps, system.fraction(scale), sw.maxOverlap);
+        if (std::getenv("DBG") && out.sweeps % 200 == 0) std::fprintf(stderr, "sweep %ld phi %.4f maxov %.2e meanov %.2e contacts %ld\n", out.sweeps, system.fraction(scale), sw.maxOverlap, sw.contacts ? sw.sumOverlap/sw.contacts : 0.0, sw.contacts);
         if (++sinceWindow >= coeffs.jammingWindow) {
             if (scale / windowStart - 1 < coeffs.jammingTolerance)
                 break; // jammed, or stuck at the final scale with overlaps left

@@ -38,12 +38,9 @@ void requireFeasible(const Dictionary& dict, double target, double feasible, con
 
 } // namespace
 
-void packSpheres(const CaseOptions& options)
+GeneratedPacking generatePacking(const PackSettings& s, const Dictionary& dict)
 {
     const auto start = Clock::now();
-    const auto dictFile = options.dictPath("packDict");
-    const Dictionary dict = Dictionary::readFile(dictFile);
-    const PackSettings s = readPackSettings(dict);
     const RadiusSampler drawRadius = [&](Rng& rng) { return s.radius.sample(rng); };
     Rng rng(s.seed);
 
@@ -113,11 +110,20 @@ void packSpheres(const CaseOptions& options)
     packing.info["generator"] = std::string("packSpheres ") + PACKFOAM_VERSION;
     packing.info["radius"] = s.radius.toJson().dump();
     if (packing.spheres.empty())
-        throw InputError(dictFile.string() + ": the packing is empty; raise volumeFraction or enlarge domain");
+        throw InputError(dict.source() + ": the packing is empty; raise volumeFraction or enlarge domain");
 
     verifyPacking(packing); // exact overlap and containment check: an error, never a warning
     generation["seconds"] = secondsSince(start);
     generation["spheresPerSecond"] = double(packing.spheres.size()) / std::max(1e-9, secondsSince(start));
+    return {std::move(packing), std::move(generation)};
+}
+
+void packSpheres(const CaseOptions& options)
+{
+    const auto start = Clock::now();
+    const Dictionary dict = Dictionary::readFile(options.dictPath("packDict"));
+    const PackSettings s = readPackSettings(dict);
+    auto [packing, generation] = generatePacking(s, dict);
 
     const Json report = packingReport(packing, s, generation);
     const std::string markdown = reportMarkdown(report);

@@ -204,7 +204,10 @@ AxisDensity AxisDensity::fromDict(const Dictionary& dict, double length, double 
         for (std::size_t i = 0; i < d.x.size(); ++i) rowsJson.push_back({d.x[i], rows[i][1]});
         d.given["table"] = rowsJson;
     }
-    dict.warnUnused({"distribution", "mean", "stdDev", "rate", "table"});
+    if (dist == "normal") dict.warnUnused({"distribution", "mean", "stdDev"});
+    else if (dist == "exponential") dict.warnUnused({"distribution", "rate"});
+    else if (dist == "table") dict.warnUnused({"distribution", "table"});
+    else dict.warnUnused({"distribution"});
     return AxisDensity(std::move(impl));
 }
 

@@ -344,11 +344,11 @@ SizeDistribution SizeDistribution::fromDict(const Dictionary& dict, double scale
     if (maxGiven) d.given["max"] = wMax;
 
     auto needPositiveMinForVolume = [&](const char* why) {
-        if (volume && !(wMin > 0))
-            dict.fail(minGiven ? "min" : "basis",
-                      std::string("basis volume needs min > 0 for a ") + dist
-                          + " law: the number density f(r)/r^3 " + why
-                          + " is not integrable at r = 0; give 'min <radius>;' (> 0)");
+        if (!volume || wMin > 0) return;
+        const std::string reason = std::string("the number density f(r)/r^3 of a volume-basis ")
+            + dist + " law " + why + " is not integrable at r = 0; give 'min <radius>;' (> 0)";
+        if (minGiven) dict.fail("min", "0 is not allowed with basis volume: " + reason);
+        dict.fail("basis", "volume needs a min > 0: " + reason);
     };
 
     std::vector<double> seeds;     // table nodes (the given law's own structure)
@@ -406,8 +406,8 @@ SizeDistribution SizeDistribution::fromDict(const Dictionary& dict, double scale
         for (std::size_t i = 0; i < tr.size(); ++i) rowsJson.push_back({tr[i], tp[i]});
         d.given["table"] = rowsJson;
         if (!(d.lo < d.hi))
-            dict.fail(minGiven ? "min" : "max", "the window [" + formatNumber(d.lo) + ", "
-                          + formatNumber(d.hi) + "] m leaves nothing of the table; widen it");
+            dict.fail(minGiven ? "min" : "max", "the window [" + formatNumber(d.lo / scale) + ", "
+                          + formatNumber(d.hi / scale) + "] leaves nothing of the table; widen it");
         if (volume && !(d.lo > 0))
             dict.fail("table", "basis volume needs radii > 0: the number density f(r)/r^3 is not "
                                "integrable at r = 0; start the table above 0 or give 'min <radius>;'");
@@ -468,10 +468,10 @@ SizeDistribution SizeDistribution::fromDict(const Dictionary& dict, double scale
         }
         if (!(d.lo < d.hi)) {
             dict.fail(minGiven ? "min" : "max",
-                      "window [" + formatNumber(wMin) + ", " + formatNumber(wMax)
-                          + "] m holds (numerically) no probability of this " + dist
-                          + " law (its support is [" + formatNumber(tailLo) + ", "
-                          + formatNumber(tailHi) + "] m); move or widen the window");
+                      "window [" + formatNumber(wMin / scale) + ", " + formatNumber(wMax / scale)
+                          + "] holds (numerically) no probability of this " + dist
+                          + " law, whose support is [" + formatNumber(tailLo / scale) + ", "
+                          + formatNumber(tailHi / scale) + "]; move or widen the window");
         }
         d.fLo = d.lawCdf(d.lo);
         d.fHi = d.lawCdf(d.hi);
@@ -481,8 +481,8 @@ SizeDistribution SizeDistribution::fromDict(const Dictionary& dict, double scale
         d.mass = d.useComplement ? d.qLo - d.qHi : d.fHi - d.fLo;
         if (!(d.mass >= minWindowMass))
             dict.fail(minGiven ? "min" : "max",
-                      "window [" + formatNumber(d.lo) + ", " + formatNumber(d.hi)
-                          + "] m holds a probability of " + formatNumber(d.mass) + " of this "
+                      "window [" + formatNumber(d.lo / scale) + ", " + formatNumber(d.hi / scale)
+                          + "] holds a probability of " + formatNumber(d.mass) + " of this "
                           + dist + " law (below " + formatNumber(minWindowMass)
                           + "); move the window toward the bulk of the law or widen it");
     }
@@ -510,13 +510,18 @@ SizeDistribution SizeDistribution::fromDict(const Dictionary& dict, double scale
         d.table = CumulativeTable(givenPdf, std::move(seeds), !tableIsExact && d.kind != Kind::Uniform);
     }
     if (!(d.table.total() > 0) || !std::isfinite(d.table.total()))
-        dict.fail("distribution", "the " + dist + " law has no probability on [" + formatNumber(d.lo)
-                                      + ", " + formatNumber(d.hi) + "] m; check its parameters");
+        dict.fail("distribution", "the " + dist + " law has no probability on ["
+                                      + formatNumber(d.lo / scale) + ", " + formatNumber(d.hi / scale)
+                                      + "]; check its parameters");
     d.analyticNumber = !volume && d.kind != Kind::Table;
     d.given["support"] = {d.lo, d.hi};
 
-    dict.warnUnused({"distribution", "basis", "min", "max", "mean", "stdDev", "median", "gsd",
-                     "mu", "sigma", "rate", "table"});
+    if (dist == "uniform") dict.warnUnused({"distribution", "basis", "min", "max"});
+    else if (dist == "normal") dict.warnUnused({"distribution", "basis", "mean", "stdDev", "min", "max"});
+    else if (dist == "lognormal")
+        dict.warnUnused({"distribution", "basis", "median", "gsd", "mu", "sigma", "min", "max"});
+    else if (dist == "exponential") dict.warnUnused({"distribution", "basis", "rate", "min", "max"});
+    else dict.warnUnused({"distribution", "basis", "table", "min", "max"});
     return SizeDistribution(std::move(impl));
 }
 

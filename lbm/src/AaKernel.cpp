@@ -42,6 +42,9 @@ private:
 
 /// Each population's stride: rounded up to 4 KiB, plus one cache line, so that the 19 streams
 /// do not fall on the same cache sets.
+/// Below this many fluid nodes a step is too short to pay for waking a second thread.
+constexpr std::size_t parallelNodes = 65536;
+
 std::size_t paddedStride(std::size_t count, std::size_t elementBytes)
 {
     const std::size_t perPage = 4096 / elementBytes;
@@ -65,7 +68,7 @@ public:
         const std::size_t n = nodes_;
         const std::size_t fs = stride_, ss = slotStride_;
         // First touch by the threads that will step these nodes.
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= parallelNodes)
         for (std::size_t node = 0; node < n; ++node) {
             #pragma GCC unroll 19
             for (int q = 0; q < 19; ++q) f[q * fs + node] = R(0);
@@ -90,7 +93,7 @@ public:
         const R* f = f_.data();
         const std::size_t n = nodes_, fs = stride_;
         const auto force = p_.force;
-#pragma omp parallel for schedule(static) reduction(+ : mx, my, mz, sumSpeed, bad) reduction(max : maxSpeed)
+#pragma omp parallel for schedule(static) if (n >= parallelNodes) reduction(+ : mx, my, mz, sumSpeed, bad) reduction(max : maxSpeed)
         for (std::size_t node = 0; node < n; ++node) {
             std::array<R, 19> d;
             #pragma GCC unroll 19
@@ -148,7 +151,7 @@ private:
         const CollisionParameters<R> p = p_;
         constexpr std::size_t ahead = 2048 / sizeof(R);
         constexpr std::size_t lineElements = 64 / sizeof(R);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= parallelNodes)
         for (std::size_t node = 0; node < n; ++node) {
             if (node % lineElements == 0 && node + ahead < n) {
                 #pragma GCC unroll 19
@@ -176,7 +179,7 @@ private:
         // and the populations that the node `ahead` places further on will gather.
         constexpr std::size_t ahead = 2048 / sizeof(R);
         constexpr std::size_t lineElements = 64 / sizeof(R);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= parallelNodes)
         for (std::size_t node = 0; node < n; ++node) {
             if (node % lineElements == 0 && node + 2 * ahead < n) {
                 #pragma GCC unroll 19

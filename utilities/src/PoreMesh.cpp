@@ -305,8 +305,20 @@ Json writePoreMeshCase(const fs::path& caseDir, const Packing& packing, const Po
         warning(formatNumber(100 * pores.pocketFraction, 3) + " % of the box is fluid in pockets not connected to "
                 "the main pore; the mesh leaves them out (no flow passes through them).");
 
-    // The case: template first, then what depends on the packing.
+    // The case: template first, then what depends on the packing. Results of an earlier mesh
+    // go: time folders, processor folders, the old polyMesh and the solver's output.
     fs::create_directories(caseDir);
+    if (fs::is_directory(caseDir))
+        for (const auto& e : fs::directory_iterator(caseDir)) {
+            const std::string name = e.path().filename().string();
+            char* end = nullptr;
+            const double t = std::strtod(name.c_str(), &end);
+            const bool timeFolder = !name.empty() && *end == '\0' && t > 0;
+            if (e.is_directory() && (timeFolder || name.rfind("processor", 0) == 0)) fs::remove_all(e.path());
+        }
+    fs::remove_all(caseDir / "constant" / "polyMesh");
+    for (const char* old : {"flowRate", "inletPressure", "outletPressure", "residuals", "foamPermeability"})
+        fs::remove_all(caseDir / "postProcessing" / old);
     for (const char* part : {"0.orig", "constant", "system"})
         fs::copy(templateDir / part, caseDir / part, fs::copy_options::recursive | fs::copy_options::overwrite_existing);
     fs::remove_all(caseDir / "0");
@@ -362,13 +374,16 @@ Json writePoreMeshCase(const fs::path& caseDir, const Packing& packing, const Po
 
 CheckMeshSummary parseCheckMeshLog(const std::string& text)
 {
+    // Only the last mesh checked counts (checkMesh goes through every time that holds one).
+    const auto lastTime = text.rfind("\nTime = ");
+    const std::string last = lastTime == std::string::npos ? text : text.substr(lastTime);
     CheckMeshSummary c;
     std::smatch m;
-    if (std::regex_search(text, m, std::regex(R"(\n\s*cells:\s+(\d+))"))) c.cells = std::stol(m[1]);
-    if (std::regex_search(text, m, std::regex(R"(Total volume = ([-+0-9.eE]+))"))) c.totalVolume = std::stod(m[1]);
-    if (std::regex_search(text, m, std::regex(R"(Number of regions: (\d+))"))) c.regions = std::stoi(m[1]);
-    if (std::regex_search(text, m, std::regex(R"(Failed (\d+) mesh checks)"))) c.failedChecks = std::stoi(m[1]);
-    c.ok = text.find("Mesh OK.") != std::string::npos && c.failedChecks == 0;
+    if (std::regex_search(last, m, std::regex(R"(\n\s*cells:\s+(\d+))"))) c.cells = std::stol(m[1]);
+    if (std::regex_search(last, m, std::regex(R"(Total volume = ([-+0-9.eE]+))"))) c.totalVolume = std::stod(m[1]);
+    if (std::regex_search(last, m, std::regex(R"(Number of regions: (\d+))"))) c.regions = std::stoi(m[1]);
+    if (std::regex_search(last, m, std::regex(R"(Failed (\d+) mesh checks)"))) c.failedChecks = std::stoi(m[1]);
+    c.ok = last.find("Mesh OK.") != std::string::npos && c.failedChecks == 0;
     return c;
 }
 

@@ -1,0 +1,140 @@
+// Tests of generator/src/PackSpheres.cpp: the whole packSpheres run on a case folder —
+// outputs written, targets hit, and bad input refused with a clear error that leaves the
+// previous results in place.
+#include "packfoam/core/AtomicFile.hpp"
+#include "packfoam/core/Error.hpp"
+#include "packfoam/core/Json.hpp"
+#include "packfoam/core/Packing.hpp"
+#include "packfoam/generator/OverlapCheck.hpp"
+#include "packfoam/generator/PackSpheres.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+using namespace packfoam;
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+namespace {
+
+const char* goodDict = R"(
+scale 1e-3;
+domain (1.2 1.2 1.2);
+seed 3;
+volumeFraction 0.2;
+radius { distribution uniform; min 0.05; max 0.1; }
+voxels 16;
+)";
+
+class PackSpheresCase : public ::testing::Test {
+protected:
+    void SetUp() override
+    {
+        dir_ = fs::temp_directory_path() / ("packSpheresCase_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+        fs::remove_all(dir_);
+        writeDict(goodDict);
+    }
+    void TearDown() override { fs::remove_all(dir_); }
+    void writeDict(const std::string& text) { writeTextFile(dir_ / "system/packDict", text); }
+    void run() const
+    {
+        CaseOptions o;
+        o.caseDir = dir_;
+        packSpheres(o);
+    }
+    std::string errorOf(const std::string& dict)
+    {
+        writeDict(dict);
+        try {
+            run();
+        } catch (const InputError& e) {
+            return e.what();
+        }
+        return "no InputError";
+    }
+    fs::path dir_;
+};
+
+const char* outputs[] = {"constant/packing.csv", "constant/packing.vtp", "constant/triSurface/packing.stl",
+                         "constant/voxels.vti", "postProcessing/packSpheres/report.json",
+                         "postProcessing/packSpheres/report.md"};
+
+} // namespace
+
+TEST_F(PackSpheresCase, WritesEveryOutputAndHitsTheTarget)
+{
+    run();
+    for (const char* f : outputs) EXPECT_TRUE(fs::exists(dir_ / f)) << f;
+    const Packing p = readPackingCsv(dir_ / "constant/packing.csv");
+    EXPECT_TRUE(checkPacking(p).ok());
+    const double vMax = sphereVolume(0.1e-3) / p.box.volume();
+    EXPECT_NEAR(p.volumeFraction(), 0.2, vMax);
+    const Json r = readJson(dir_ / "postProcessing/packSpheres/report.json");
+    EXPECT_EQ(r["count"].get<std::size_t>(), p.spheres.size());
+    EXPECT_NEAR(r["volumeFraction"]["realised"].get<double>(), p.volumeFraction(), 1e-12);
+    EXPECT_EQ(r["position"]["x"]["slabSolidFraction"].size(), 20u);
+}
+
+TEST_F(PackSpheresCase, TheSameSeedGivesTheSamePacking)
+{
+    run();
+    const std::string first = readTextFile(dir_ / "constant/packing.csv");
+    run();
+    EXPECT_EQ(readTextFile(dir_ / "constant/packing.csv"), first);
+}
+
+TEST_F(PackSpheresCase, BadInputIsRefusedAndThePreviousResultsStay)
+{
+    run();
+    std::vector<std::string> before;
+    for (const char* f : outputs) before.push_back(readTextFile(dir_ / f));
+
+    EXPECT_THAT(errorOf("domain (1 1 1)\nradius { distribution uniform; min 0.05; max 0.1; }"),
+                HasSubstr("packDict:2"));  // a broken dictionary: missing ';'
+    EXPECT_THAT(errorOf("scale 1e-3; domain (1.2 1.2 1.2); volumeFraction 0.6;\n"
+                        "radius { distribution uniform; min 0.05; max 0.1; }"),
+                HasSubstr("volumeFraction 0.6 is above what compactFilter reaches"));
+    EXPECT_THAT(errorOf("scale 1e-3; domain (1.2 1.2 1.2);\nradius { distribution uniform; min 0.2; max 0.1; }"),
+                HasSubstr("packDict:2"));  // min > max
+    EXPECT_THAT(errorOf("scale 1e-3; domain (1.2 1.2 1.2);\nradius { distribution uniform; min -0.05; max 0.1; }"),
+                HasSubstr("min"));         // a negative radius
+    EXPECT_THAT(errorOf("scale 1e-3; domain (0.1 1.2 1.2);\nradius { distribution uniform; min 0.05; max 0.1; }"),
+                HasSubstr("smaller than one sphere"));
+    EXPECT_THAT(errorOf("scale 1e-3; domain (1.2 1.2 1.2); method compact;\nradius { distribution uniform; min 0.05; max 0.1; }"),
+                HasSubstr("use one of: compactFilter | densify"));
+
+    for (std::size_t i = 0; i < std::size(outputs); ++i)
+        EXPECT_EQ(readTextFile(dir_ / outputs[i]), before[i]) << outputs[i] << " changed after a failed run";
+    for (const auto& e : fs::recursive_directory_iterator(dir_))
+        EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
+}
+
+TEST_F(PackSpheresCase, TheAppExitsWithOneAndPrintsTheErrorOnBadInput)
+{
+    writeDict("domain (1 1 1);\nradius { distribution uniform; min 0.2; max 0.1; }\n");
+    const std::string cmd = std::string(PACKFOAM_BIN_DIR) + "/packSpheres -case " + dir_.string() + " 2> "
+        + (dir_ / "err.txt").string() + " > /dev/null";
+    const int status = std::system(cmd.c_str());
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 1);
+    EXPECT_THAT(readTextFile(dir_ / "err.txt"), HasSubstr("Error: "));
+    const std::string usage = std::string(PACKFOAM_BIN_DIR) + "/packSpheres -nonsense > /dev/null 2>&1";
+    const int u = std::system(usage.c_str());
+    EXPECT_EQ(WEXITSTATUS(u), 2);
+}
+
+TEST_F(PackSpheresCase, DensifyReachesARandomCloseTargetAndKeepsTheSizeLaw)
+{
+    writeDict("scale 1e-3; domain (1.5 1.5 1.5); periodic true; seed 2; volumeFraction 0.6; method densify;\n"
+              "radius { distribution uniform; min 0.05; max 0.15; }\nstl no;\n");
+    run();
+    const Packing p = readPackingCsv(dir_ / "constant/packing.csv");
+    EXPECT_TRUE(checkPacking(p).ok());
+    EXPECT_NEAR(p.volumeFraction(), 0.6, sphereVolume(0.15e-3) / p.box.volume());
+    const Json r = readJson(dir_ / "postProcessing/packSpheres/report.json");
+    EXPECT_GT(r["size"]["byNumber"]["kolmogorovSmirnov"]["pValue"].get<double>(), 1e-3);
+    EXPECT_GT(r["contacts"]["meanCoordination"].get<double>(), 1.0);
+}
