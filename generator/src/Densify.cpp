@@ -100,6 +100,7 @@ public:
         bool freeAtCheck = true; ///< no overlap at scale `check`
         double sumOverlap = 0;
         long contacts = 0;
+        double minRatio2 = std::numeric_limits<double>::infinity(); ///< min (d/(ri+rj))^2 over listed pairs and walls
     };
 
     /// One FIRE step at radii scale·r_i; reports overlaps before the step.
@@ -132,6 +133,8 @@ public:
         return best;
     }
 
+    long rebuilds() const { return rebuilds_; }
+    std::size_t pairCount() const { return pairs_.size(); }
     std::vector<Sphere> spheres() const
     {
         std::vector<Sphere> out(r_.size());
@@ -232,6 +235,7 @@ private:
             const double dz = minimumImage(pz[j] - pz[i], 2);
             const double d2 = dx * dx + dy * dy + dz * dz;
             const double sum = r_[i] + r_[j];
+            sw.minRatio2 = std::min(sw.minRatio2, d2 / (sum * sum));
             const double contactCheck = check * sum;
             if (d2 >= contactCheck * contactCheck && d2 >= scale * scale * sum * sum)
                 continue;
@@ -260,6 +264,8 @@ private:
             const double* p = x_[k].data();
             double* f = f_[k].data();
             for (std::size_t i = 0; i < n; ++i) {
+                const double wallRatio = std::min(p[i], length - p[i]) / r_[i];
+                sw.minRatio2 = std::min(sw.minRatio2, wallRatio > 0 ? wallRatio * wallRatio : 0.0);
                 const double reach = std::max(scale, check) * r_[i];
                 if (p[i] >= reach && p[i] <= length - reach)
                     continue;
@@ -373,6 +379,42 @@ GrowthOutcome grow(Relaxer& system, double start, double target, const DensifyCo
     return out;
 }
 
+GrowthOutcome decompress(Relaxer& system, double start, double target, const DensifyCoeffs& coeffs,
+                         long sweepsLeft)
+{
+    GrowthOutcome out;
+    static const double kappa = envOr("KAPPA", 1e-3);
+    const bool toTarget = std::isfinite(target);
+    const double floorScale = toTarget ? target * (1 + pushInflation) : 0;
+    const double check = toTarget ? target * (1 + checkInflation) : 0;
+    double scale = std::max(start, floorScale);
+    double best = 0;
+    long sinceBest = 0;
+    while (out.sweeps < sweepsLeft) {
+        const Relaxer::Sweep sw = system.step(scale, check);
+        ++out.sweeps;
+        const double inner = std::sqrt(sw.minRatio2);
+        if (std::getenv("DBG") && out.sweeps % 500 == 0) std::fprintf(stderr, "sweep %ld out %.4f in %.4f\n", out.sweeps, system.fraction(scale), system.fraction(std::min(inner, scale)));
+        if (toTarget && sw.freeAtCheck) {
+            out.reached = true;
+            break;
+        }
+        if (!toTarget && inner >= scale) {
+            out.reached = true;
+            break;
+        }
+        if (inner > best * (1 + coeffs.jammingTolerance)) {
+            best = inner;
+            sinceBest = 0;
+        } else if (++sinceBest > coeffs.jammingWindow && scale <= floorScale)
+            break;
+        scale = std::max(floorScale, scale - kappa * (scale - std::min(inner, scale)));
+    }
+    out.scale = scale;
+    if (std::getenv("DBG")) std::fprintf(stderr, "rebuilds %ld pairs %zu\n", system.rebuilds(), system.pairCount());
+    return out;
+}
+
 void requireBox(const Box& box, const DensifyCoeffs& coeffs)
 {
     for (int k = 0; k < 3; ++k)
@@ -415,8 +457,8 @@ DensifyResult densifyToFraction(const Box& box, const RadiusSampler& sampleRadiu
         throw InputError(msg.str());
     }
     Relaxer system(box, drawRadii(sampleRadius, targetFraction * box.volume(), rng), rng);
-    const double start = std::min(1.0, std::cbrt(startFraction / system.baseFraction()));
-    const GrowthOutcome out = grow(system, start, 1.0, coeffs, coeffs.maxSweeps);
+    const double start = std::cbrt(startFraction / system.baseFraction());
+    const GrowthOutcome out = std::getenv("DEC") ? decompress(system, start, 1.0, coeffs, coeffs.maxSweeps) : grow(system, std::min(1.0, start), 1.0, coeffs, coeffs.maxSweeps);
     if (!out.reached) {
         const double reached = system.fraction(std::min(1.0, system.freeScale()));
         std::ostringstream msg;

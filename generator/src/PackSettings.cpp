@@ -93,9 +93,11 @@ PackSettings readPackSettings(const Dictionary& d)
     }
     // voxels: write a voxel image with N cells along the longest edge; 8 <= N <= 2048.
     if (d.found("voxels")) s.voxels = static_cast<int>(d.getInt("voxels", Range::closed(8, 2048)));
-    // stl: write constant/triSurface/packing.stl; default yes. stlRefinement: icosphere
-    // subdivisions 0..5 (20·4^n triangles per sphere); default 2.
-    s.writeStl = d.getBoolOr("stl", true);
+    // stl: write constant/triSurface/packing.stl: yes | no | auto (default: yes unless it
+    // would exceed 5e6 triangles, ~250 MB). stlRefinement: icosphere subdivisions 0..5
+    // (20·4^n triangles per sphere); default 2.
+    if (d.found("stl") && !(d.values("stl").size() == 1 && d.values("stl")[0].text == "auto"))
+        s.writeStl = d.getBool("stl");
     s.stlRefinement = static_cast<int>(d.getIntOr("stlRefinement", 2, Range::closed(0, 5)));
 
     d.warnUnused({"scale", "domain", "periodic", "seed", "volumeFraction", "method", "radius", "position",

@@ -18,12 +18,14 @@
 #include "packfoam/generator/PositionFilter.hpp"
 
 #include <chrono>
+#include <cmath>
 
 namespace packfoam {
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
+constexpr double maxAutoStlTriangles = 5e6; // ~250 MB of binary STL
 double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 /// Refuses a target above the largest feasible fraction, naming the key and the fix.
@@ -127,8 +129,13 @@ void packSpheres(const CaseOptions& options)
 
     const Json report = packingReport(packing, s, generation);
     const std::string markdown = reportMarkdown(report);
+    const double triangles = double(packing.spheres.size()) * 20.0 * std::pow(4.0, s.stlRefinement);
+    const bool writeStl = s.writeStl.value_or(triangles <= maxAutoStlTriangles);
+    if (!s.writeStl && !writeStl)
+        info("packSpheres: skipping constant/triSurface/packing.stl (" + formatNumber(triangles, 3)
+             + " triangles); write it anyway with 'stl yes;' or lower stlRefinement");
     TriangleMesh surface;
-    if (s.writeStl) surface = packingSurface(packing, s.stlRefinement);
+    if (writeStl) surface = packingSurface(packing, s.stlRefinement);
     std::optional<VoxelGrid> voxels;
     if (s.voxels) voxels = voxelise(packing, *s.voxels);
 
@@ -136,7 +143,7 @@ void packSpheres(const CaseOptions& options)
     const auto& dir = options.caseDir;
     writePackingCsv(dir / "constant/packing.csv", packing);
     writeVtpSpheres(dir / "constant/packing.vtp", packing);
-    if (s.writeStl) writeStlBinary(dir / "constant/triSurface/packing.stl", surface, "packing");
+    if (writeStl) writeStlBinary(dir / "constant/triSurface/packing.stl", surface, "packing");
     if (voxels) {
         const double h = voxels->spacing;
         writeVti(dir / "constant/voxels.vti", voxels->cells, {h, h, h}, {0, 0, 0},
@@ -150,7 +157,7 @@ void packSpheres(const CaseOptions& options)
          + (s.volumeFraction ? " (target " + formatNumber(*s.volumeFraction, 4) + ")" : std::string())
          + ", " + formatNumber(report["contacts"]["meanCoordination"].get<double>(), 3) + " contacts per sphere, "
          + formatNumber(secondsSince(start), 3) + " s");
-    info("packSpheres: wrote constant/packing.{csv,vtp}" + std::string(s.writeStl ? ", constant/triSurface/packing.stl" : "")
+    info("packSpheres: wrote constant/packing.{csv,vtp}" + std::string(writeStl ? ", constant/triSurface/packing.stl" : "")
          + (voxels ? ", constant/voxels.vti" : "") + ", postProcessing/packSpheres/report.{json,md}");
 }
 

@@ -214,6 +214,9 @@ std::string reportMarkdown(const Json& r)
           << (a.contains("shapiroWilk") ? num(a["shapiroWilk"]["W"]) : "–") << " | "
           << (a.contains("shapiroWilk") ? num(a["shapiroWilk"]["pValue"], 3) : "–") << " |\n";
     }
+    m << "\nThe tests compare the centres with the target density on [0, L], as the paper's Table 4 does. A dense "
+         "packing is layered next to a wall (the first layer's centres sit one radius from it), which a "
+         "test on thousands of spheres detects: read the slab profiles below beside the p-values.\n";
     m << "\n## Solid fraction in " << profileSlabs << " slabs along each axis (exact cap volumes)\n\n";
     m << "| slab |";
     for (const auto& [axis, a] : r["position"].items()) m << ' ' << axis << " |";

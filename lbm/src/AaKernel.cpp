@@ -7,6 +7,7 @@
 
 #include <sys/mman.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -144,25 +145,28 @@ public:
 
 private:
     /// Even half-step: read f_q at x, collide, write f*_q into slot opposite(q) of x (contiguous).
+    /// Blocks of nodes: one software prefetch per stream and block, then a SIMD loop over the block.
     void evenStep()
     {
         R* __restrict f = f_.data();
         const std::size_t n = nodes_, fs = stride_;
         const CollisionParameters<R> p = p_;
-        constexpr std::size_t ahead = 2048 / sizeof(R);
-        constexpr std::size_t lineElements = 64 / sizeof(R);
+        const std::size_t blocks = (n + block - 1) / block;
 #pragma omp parallel for schedule(static) if (n >= parallelNodes)
-        for (std::size_t node = 0; node < n; ++node) {
-            if (node % lineElements == 0 && node + ahead < n) {
+        for (std::size_t b = 0; b < blocks; ++b) {
+            const std::size_t begin = b * block, end = std::min(n, begin + block);
+            if (begin + ahead < n) {
                 #pragma GCC unroll 19
-                for (int q = 0; q < 19; ++q) __builtin_prefetch(&f[q * fs + node + ahead], 1);
+                for (int q = 0; q < 19; ++q) __builtin_prefetch(&f[q * fs + begin + ahead], 1);
             }
-            std::array<R, 19> d;
-            #pragma GCC unroll 19
-            for (int q = 0; q < 19; ++q) d[q] = f[q * fs + node];
-            collideTrt(d, p);
-            #pragma GCC unroll 19
-            for (int q = 0; q < 19; ++q) f[D3Q19::opposite(q) * fs + node] = d[q];
+            for (std::size_t node = begin; node < end; ++node) {
+                std::array<R, 19> d;
+                #pragma GCC unroll 19
+                for (int q = 0; q < 19; ++q) d[q] = f[q * fs + node];
+                collideTrt(d, p);
+                #pragma GCC unroll 19
+                for (int q = 0; q < 19; ++q) f[D3Q19::opposite(q) * fs + node] = d[q];
+            }
         }
     }
 
@@ -175,31 +179,36 @@ private:
         const std::int32_t* __restrict s = slots_.data();
         const std::size_t n = nodes_, ss = slotStride_;
         const CollisionParameters<R> p = p_;
-        // Software prefetch 2 KiB ahead on every stream: the slot lists once per cache line,
-        // and the populations that the node `ahead` places further on will gather.
-        constexpr std::size_t ahead = 2048 / sizeof(R);
-        constexpr std::size_t lineElements = 64 / sizeof(R);
+        const std::size_t blocks = (n + block - 1) / block;
 #pragma omp parallel for schedule(static) if (n >= parallelNodes)
-        for (std::size_t node = 0; node < n; ++node) {
-            if (node % lineElements == 0 && node + 2 * ahead < n) {
+        for (std::size_t b = 0; b < blocks; ++b) {
+            const std::size_t begin = b * block, end = std::min(n, begin + block);
+            // Software prefetch ahead on every stream: the slot lists, and the populations
+            // that the nodes `ahead` places further on will gather.
+            if (begin + 2 * ahead < n) {
                 #pragma GCC unroll 19
                 for (int q = 1; q < 19; ++q) {
-                    __builtin_prefetch(&s[(q - 1) * ss + node + 2 * ahead]);
-                    __builtin_prefetch(&f[s[(q - 1) * ss + node + ahead]], 1);
+                    __builtin_prefetch(&s[(q - 1) * ss + begin + 2 * ahead]);
+                    __builtin_prefetch(&f[s[(q - 1) * ss + begin + ahead]], 1);
                 }
             }
-            std::array<std::int32_t, 19> slot;
-            slot[0] = static_cast<std::int32_t>(node);
-            #pragma GCC unroll 19
-            for (int q = 1; q < 19; ++q) slot[q] = s[(q - 1) * ss + node];
-            std::array<R, 19> d;
-            #pragma GCC unroll 19
-            for (int q = 0; q < 19; ++q) d[q] = f[slot[D3Q19::opposite(q)]];
-            collideTrt(d, p);
-            #pragma GCC unroll 19
-            for (int q = 0; q < 19; ++q) f[slot[q]] = d[q];
+            for (std::size_t node = begin; node < end; ++node) {
+                std::array<std::int32_t, 19> slot;
+                slot[0] = static_cast<std::int32_t>(node);
+                #pragma GCC unroll 19
+                for (int q = 1; q < 19; ++q) slot[q] = s[(q - 1) * ss + node];
+                std::array<R, 19> d;
+                #pragma GCC unroll 19
+                for (int q = 0; q < 19; ++q) d[q] = f[slot[D3Q19::opposite(q)]];
+                collideTrt(d, p);
+                #pragma GCC unroll 19
+                for (int q = 0; q < 19; ++q) f[slot[q]] = d[q];
+            }
         }
     }
+
+    static constexpr std::size_t block = 64 / sizeof(R) * 2;  ///< nodes per prefetch block (two lines)
+    static constexpr std::size_t ahead = 2048 / sizeof(R);    ///< prefetch distance: 2 KiB per stream
 
     std::size_t nodes_;
     std::size_t stride_;

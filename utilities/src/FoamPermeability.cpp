@@ -73,7 +73,7 @@ TimeSeries readSeries(const fs::path& caseDir, const std::string& name, const st
             col = headerColumn(text, columnName);
             if (col < 0) throw IoError(f.string() + " has no column '" + columnName + "'.");
         }
-        merged.erase(merged.lower_bound(start), merged.end());
+        merged.erase(merged.upper_bound(start), merged.end()); // a restart at t writes from t + 1
         std::istringstream in(text);
         std::string line;
         while (std::getline(in, line)) {

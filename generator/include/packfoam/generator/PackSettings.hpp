@@ -41,7 +41,7 @@ struct PackSettings {
     CompactFilterCoeffs compactFilter;
     DensifyCoeffs densify;
     std::optional<int> voxels;           ///< voxel image with this many cells along the longest edge
-    bool writeStl = true;
+    std::optional<bool> writeStl;        ///< absent (auto): write unless the surface is huge
     int stlRefinement = 2;               ///< icosphere subdivisions (20·4^n triangles per sphere)
 };
 

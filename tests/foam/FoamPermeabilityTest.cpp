@@ -1,0 +1,146 @@
+// Tests utilities/src/FoamPermeability.cpp without OpenFOAM: reading function-object output
+// (restarts merged), the flow-rate steadiness test, Darcy's law with units, and the GCI.
+#include "packfoam/core/AtomicFile.hpp"
+#include "packfoam/core/Error.hpp"
+#include "packfoam/core/Json.hpp"
+#include "packfoam/foam/FoamPermeability.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+using namespace packfoam;
+using namespace packfoam::foam;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path freshDir(const std::string& name)
+{
+    const fs::path d = fs::temp_directory_path() / ("packfoam-" + name + "-" + std::to_string(::getpid()));
+    fs::remove_all(d);
+    fs::create_directories(d);
+    return d;
+}
+
+/// A flow rate approaching qInf like 1 - exp(-n / tau), as SIMPLE iterations do.
+void writeSeries(const fs::path& file, const std::string& column, int from, int to, double qInf, double tau)
+{
+    std::ostringstream o;
+    o << "# Region type : patch outlet\n# Time\t" << column << "\n";
+    o.precision(12);
+    for (int n = from; n <= to; ++n) o << n << '\t' << qInf * (1 - std::exp(-n / tau)) << '\n';
+    writeTextFile(file, o.str());
+}
+
+/// A fake case: what poreMesh and simpleFoam would have left for foamPermeability.
+fs::path fakeCase(const std::string& name, int iterations, const std::string& drive)
+{
+    const fs::path dir = freshDir(name);
+    Json c;
+    c["lengthScale"] = 1e-3;
+    c["flowDirection"] = "z";
+    c["drive"] = drive;
+    c["bodyForce"] = 2.0;
+    c["flowLength"] = 1.5;
+    c["crossSection"] = 0.5;
+    c["porosity"] = 0.6;
+    c["background"] = 16;
+    c["surfaceLevel"] = {0, 0};
+    c["contacts"] = "raw";
+    c["contactFactor"] = 1.0;
+    c["flowRateTolerance"] = 1e-6;
+    c["flowRateWindow"] = 100;
+    writeJson(dir / "postProcessing" / "poreMesh" / "case.json", c);
+    writeTextFile(dir / "constant" / "transportProperties", "transportModel Newtonian;\nnu 3;\n");
+    writeSeries(dir / "postProcessing" / "flowRate" / "0" / "surfaceFieldValue.dat", "sum(phi)", 1, iterations, 0.02, 40);
+    std::ostringstream pin, pout;
+    pin << "# Time\tareaAverage(p)\n";
+    pout << "# Time\tareaAverage(p)\n";
+    for (int n = 1; n <= iterations; ++n) {
+        pin << n << "\t4\n";
+        pout << n << "\t1\n";
+    }
+    writeTextFile(dir / "postProcessing" / "inletPressure" / "0" / "surfaceFieldValue.dat", pin.str());
+    writeTextFile(dir / "postProcessing" / "outletPressure" / "0" / "surfaceFieldValue.dat", pout.str());
+    return dir;
+}
+
+} // namespace
+
+TEST(FunctionObjectSeries, RestartsReplaceOverlappingTimes)
+{
+    const fs::path dir = freshDir("series");
+    writeSeries(dir / "postProcessing" / "flowRate" / "0" / "surfaceFieldValue.dat", "sum(phi)", 1, 300, 1.0, 50);
+    writeSeries(dir / "postProcessing" / "flowRate" / "200" / "surfaceFieldValue.dat", "sum(phi)", 201, 400, 2.0, 50);
+    const auto s = readFunctionObjectSeries(dir, "flowRate", "surfaceFieldValue.dat");
+    ASSERT_EQ(s.time.size(), 400u);
+    EXPECT_EQ(s.time.back(), 400);
+    EXPECT_NEAR(s.value[250], 2.0 * (1 - std::exp(-251.0 / 50)), 1e-9) << "the restart's value wins";
+    EXPECT_NEAR(s.value[100], 1.0 * (1 - std::exp(-101.0 / 50)), 1e-9);
+    EXPECT_THROW(readFunctionObjectSeries(dir, "missing", "surfaceFieldValue.dat"), IoError);
+    fs::remove_all(dir);
+}
+
+TEST(FunctionObjectSeries, RelativeChangeFallsAsTheFlowSettles)
+{
+    TimeSeries s;
+    for (int n = 1; n <= 1000; ++n) {
+        s.time.push_back(n);
+        s.value.push_back(1 - std::exp(-n / 50.0));
+    }
+    EXPECT_NEAR(relativeChange(s, 100), std::exp(-1000 / 50.0) * (std::exp(100 / 50.0) - 1) / (1 - std::exp(-1000 / 50.0)), 1e-15);
+    s.value.resize(300);
+    s.time.resize(300);
+    EXPECT_GT(relativeChange(s, 100), 1e-3);
+    s.value.resize(50);
+    s.time.resize(50);
+    EXPECT_TRUE(std::isinf(relativeChange(s, 100)));
+}
+
+TEST(FoamPermeability, DarcysLawWithPressureDrop)
+{
+    const fs::path dir = fakeCase("perm-pressure", 2000, "pressure");
+    const Json j = computeFoamPermeability(dir, 1.0);
+    // k = nu Q L / (A dp) in mesh units, times the length scale squared.
+    const double expected = 3 * 0.02 * 1.5 / (0.5 * 3) * 1e-6;
+    EXPECT_NEAR(j["permeability"].get<double>(), expected, 1e-9 * expected);
+    EXPECT_TRUE(j["converged"].get<bool>());
+    EXPECT_EQ(j["iterations"].get<long>(), 2000);
+    for (const char* key : {"permeability", "porosity", "converged", "wallTime", "method", "cells", "iterations"})
+        EXPECT_TRUE(j.contains(key)) << key;
+    EXPECT_TRUE(fs::is_regular_file(dir / "postProcessing" / "foamPermeability" / "permeability.json"));
+    fs::remove_all(dir);
+}
+
+TEST(FoamPermeability, BodyForceUsesTheGradient)
+{
+    const fs::path dir = fakeCase("perm-body", 2000, "bodyForce");
+    const Json j = computeFoamPermeability(dir, 1.0);
+    const double expected = 3 * 0.02 / (0.5 * 2.0) * 1e-6; // nu Q / (A G)
+    EXPECT_NEAR(j["permeability"].get<double>(), expected, 1e-9 * expected);
+    fs::remove_all(dir);
+}
+
+TEST(FoamPermeability, AnUnsettledFlowRateIsReportedNotHidden)
+{
+    const fs::path dir = fakeCase("perm-unsettled", 150, "pressure");
+    const Json j = computeFoamPermeability(dir, 1.0);
+    EXPECT_FALSE(j["converged"].get<bool>());
+    EXPECT_GT(j["flowRateRelativeChange"].get<double>(), 1e-4);
+    fs::remove_all(dir);
+}
+
+TEST(GridConvergence, RecoversOrderAndLimitOfASecondOrderSequence)
+{
+    // f(h) = 1 + 3 h^2 on unequal ratios (the 16/24/32 backgrounds).
+    const double h1 = 1.0 / 32, h2 = 1.0 / 24, h3 = 1.0 / 16;
+    auto f = [](double h) { return 1 + 3 * h * h; };
+    const auto g = gridConvergence(f(h1), f(h2), f(h3), h1, h2, h3);
+    EXPECT_NEAR(g.order, 2.0, 1e-6);
+    EXPECT_NEAR(g.extrapolated, 1.0, 1e-9);
+    EXPECT_NEAR(g.gciFine, 1.25 * (f(h1) - 1) / f(h1), 1e-6);
+    EXPECT_THROW(gridConvergence(1.0, 1.1, 1.05, h1, h2, h3), NumericalError);
+}

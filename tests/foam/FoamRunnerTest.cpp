@@ -1,0 +1,72 @@
+// Tests utilities/src/FoamRunner.cpp: a missing executable gets the apt line, a failing one
+// names itself and its log, and output lands in <case>/log.<app>.
+#include "packfoam/core/AtomicFile.hpp"
+#include "packfoam/core/Error.hpp"
+#include "packfoam/foam/FoamRunner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+using namespace packfoam;
+using namespace packfoam::foam;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string errorOf(const std::function<void()>& f)
+{
+    try {
+        f();
+    } catch (const ExternalError& e) {
+        return e.what();
+    }
+    return "no error";
+}
+
+fs::path freshDir(const std::string& name)
+{
+    const fs::path d = fs::temp_directory_path() / ("packfoam-" + name + "-" + std::to_string(::getpid()));
+    fs::remove_all(d);
+    fs::create_directories(d);
+    return d;
+}
+
+} // namespace
+
+TEST(FoamRunner, MissingOpenFoamGivesTheInstallLine)
+{
+    const std::string m = errorOf([] { requireOpenFoam({"noSuchFoamProgramX"}); });
+    EXPECT_NE(m.find("noSuchFoamProgramX"), std::string::npos) << m;
+    EXPECT_NE(m.find("apt-get install -y openfoam"), std::string::npos) << m;
+    EXPECT_FALSE(openFoamAvailable({"noSuchFoamProgramX"}));
+}
+
+TEST(FoamRunner, AFailedRunNamesTheProgramAndItsLog)
+{
+    const fs::path dir = freshDir("runner-fail");
+    const std::string m = errorOf([&] { runFoam(dir, {"false", {}, "", 1}); });
+    EXPECT_NE(m.find("false failed (exit 1)"), std::string::npos) << m;
+    EXPECT_NE(m.find("log.false"), std::string::npos) << m;
+    fs::remove_all(dir);
+}
+
+TEST(FoamRunner, OutputGoesToTheLogInTheCaseFolder)
+{
+    const fs::path dir = freshDir("runner-log");
+    const auto r = runFoam(dir, {"sh", {"-c", "pwd; echo WM=$WM_PROJECT_DIR"}, "log.probe", 1});
+    const std::string log = readTextFile(r.log);
+    EXPECT_EQ(r.log, dir / "log.probe");
+    EXPECT_NE(log.find(fs::canonical(dir).string()), std::string::npos) << log;
+    EXPECT_NE(log.find("WM=/"), std::string::npos) << "WM_PROJECT_DIR must be set for OpenFOAM: " << log;
+    fs::remove_all(dir);
+}
+
+TEST(FoamRunner, AFatalErrorInTheLogIsAFailureEvenWithExitZero)
+{
+    const fs::path dir = freshDir("runner-fatal");
+    const std::string m = errorOf([&] { runFoam(dir, {"sh", {"-c", "echo '--> FOAM FATAL ERROR:'"}, "log.fake", 1}); });
+    EXPECT_NE(m.find("FOAM FATAL"), std::string::npos) << m;
+    fs::remove_all(dir);
+}

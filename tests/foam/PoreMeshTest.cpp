@@ -1,0 +1,205 @@
+// Tests utilities/src/PoreMesh*.cpp and PoreSpace.cpp without OpenFOAM: the dictionary,
+// the case geometry and drive, the pore-space analysis behind locationInMesh, the written case.
+#include "packfoam/core/AtomicFile.hpp"
+#include "packfoam/core/Error.hpp"
+#include "packfoam/core/Json.hpp"
+#include "packfoam/foam/PoreMesh.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+#include <regex>
+
+using namespace packfoam;
+using namespace packfoam::foam;
+namespace fs = std::filesystem;
+
+namespace {
+
+Dictionary dict(const std::string& text) { return Dictionary::parse(text, "poreMeshDict"); }
+
+Packing simpleCubic(double c, bool periodic)
+{
+    Packing p;
+    p.box.length = {1e-3, 1e-3, 1e-3};
+    p.box.periodic = {periodic, periodic, periodic};
+    const double r = std::cbrt(3 * c / (4 * std::numbers::pi)) * 1e-3;
+    p.spheres.push_back({{5e-4, 5e-4, 5e-4}, r});
+    return p;
+}
+
+fs::path freshDir(const std::string& name)
+{
+    const fs::path d = fs::temp_directory_path() / ("packfoam-" + name + "-" + std::to_string(::getpid()));
+    fs::remove_all(d);
+    fs::create_directories(d);
+    return d;
+}
+
+} // namespace
+
+TEST(PoreMeshSettings, DefaultsMatchTheDesign)
+{
+    const auto s = readPoreMeshSettings(dict(""));
+    EXPECT_EQ(s.flowAxis, 2);
+    EXPECT_EQ(s.sides, Sides::wall);
+    EXPECT_EQ(s.background, 32);
+    EXPECT_EQ(s.contacts, Contacts::raw);
+    EXPECT_FALSE(s.drive.has_value());
+}
+
+TEST(PoreMeshSettings, ReadsEveryKey)
+{
+    const auto s = readPoreMeshSettings(dict("flowDirection x; sides cyclic; drive pressure; background 20;"
+                                             "surfaceLevel (1 2); contacts shrink 0.99; buffer 0.2; maxIterations 500;"));
+    EXPECT_EQ(s.flowAxis, 0);
+    EXPECT_EQ(s.sides, Sides::cyclic);
+    EXPECT_EQ(s.drive, Drive::pressure);
+    EXPECT_EQ(s.background, 20);
+    EXPECT_EQ(s.surfaceLevel[0], 1);
+    EXPECT_EQ(s.surfaceLevel[1], 2);
+    EXPECT_EQ(s.contacts, Contacts::shrink);
+    EXPECT_DOUBLE_EQ(s.contactFactor, 0.99);
+    EXPECT_DOUBLE_EQ(s.buffer, 0.2);
+    EXPECT_EQ(s.maxIterations, 500);
+}
+
+TEST(PoreMeshSettings, BadValuesNameTheKeyAndTheFix)
+{
+    auto message = [](const std::string& text) {
+        try {
+            readPoreMeshSettings(dict(text));
+        } catch (const InputError& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    EXPECT_NE(message("contacts shrink 1.2;").find("[0.9, 1)"), std::string::npos);
+    EXPECT_NE(message("contacts squash;").find("contacts"), std::string::npos);
+    EXPECT_NE(message("surfaceLevel (2 1);").find("min <= max"), std::string::npos);
+    EXPECT_NE(message("sides open;").find("sides"), std::string::npos);
+    EXPECT_NE(message("background 2;").find("background"), std::string::npos);
+}
+
+TEST(CaseGeometry, PeriodicCellIsDrivenByABodyForceAndWalledBoxByPressure)
+{
+    const auto s = readPoreMeshSettings(dict("background 16;"));
+    const auto periodic = caseGeometry(simpleCubic(0.216, true), s);
+    EXPECT_EQ(periodic.drive, Drive::bodyForce);
+    EXPECT_EQ(periodic.cells[0], 16);
+    EXPECT_NEAR(periodic.porosity, 1 - 0.216, 1e-12);
+    const auto walled = caseGeometry(simpleCubic(0.216, false), s);
+    EXPECT_EQ(walled.drive, Drive::pressure);
+    EXPECT_GT(walled.flowRateEstimate, 0);
+}
+
+TEST(CaseGeometry, BuffersLengthenTheFlowAxisOnlyAndAddFluid)
+{
+    const auto s = readPoreMeshSettings(dict("background 10; buffer 0.5;"));
+    const auto g = caseGeometry(simpleCubic(0.216, false), s);
+    EXPECT_NEAR(g.flowLength, 2.0, 1e-12);
+    EXPECT_NEAR(g.crossSection, 1.0, 1e-12);
+    EXPECT_EQ(g.cells[2], 20);
+    EXPECT_EQ(g.cells[0], 10);
+    EXPECT_NEAR(g.porosity, 1 - 0.216 / 2, 1e-12);
+}
+
+TEST(CaseGeometry, CyclicSidesNeedAPeriodicPacking)
+{
+    const auto s = readPoreMeshSettings(dict("sides cyclic;"));
+    EXPECT_THROW(caseGeometry(simpleCubic(0.216, false), s), InputError);
+    EXPECT_NO_THROW(caseGeometry(simpleCubic(0.216, true), s));
+}
+
+TEST(PoreSpace, LocationIsOutsideEverySphereAndFarFromThem)
+{
+    Packing p = simpleCubic(0.45, false);
+    p.box.length = {1, 1, 1};
+    p.spheres[0] = {{0.5, 0.5, 0.5}, p.spheres[0].radius * 1e3};
+    const auto pores = analysePoreSpace(p, {false, false, false}, 2, 40);
+    EXPECT_EQ(pores.components, 1);
+    EXPECT_TRUE(pores.percolates);
+    EXPECT_GT(sphereClearance(p, pores.location), 0);
+    // The widest free spots of a centred sphere in a walled cube are near the cube's corners,
+    // where the clearance approaches the corner gap; far above one voxel in any case.
+    EXPECT_GT(pores.clearance, 2 * pores.voxelSize);
+    EXPECT_NEAR(pores.largestFraction, 1.0, 1e-12);
+}
+
+TEST(PoreSpace, ASphereThatSealsTheCornersLeavesNoPathAndSaysSo)
+{
+    Packing p;
+    p.box.length = {1, 1, 1};
+    p.spheres.push_back({{0.5, 0.5, 0.5}, 0.75}); // cuts every edge: eight isolated corners
+    EXPECT_THROW(analysePoreSpace(p, {false, false, false}, 2, 40), InputError);
+}
+
+TEST(PoreSpace, PicksTheConnectedPoreNotAPocket)
+{
+    // A sphere near a walled corner cuts the three edges there (their distance to its centre,
+    // 0.354, is below r = 0.4) but not the corner itself (0.433): the corner is a sealed pocket.
+    Packing p;
+    p.box.length = {1, 1, 1};
+    p.spheres.push_back({{0.25, 0.25, 0.25}, 0.4});
+    const auto pores = analysePoreSpace(p, {false, false, false}, 2, 80);
+    EXPECT_GE(pores.components, 2);
+    EXPECT_GT(pores.pocketFraction, 0);
+    EXPECT_LT(pores.pocketFraction, 1e-3);
+    EXPECT_TRUE(pores.percolates);
+    EXPECT_GT(norm(pores.location), 0.5) << "the location must not be in the corner pocket";
+    EXPECT_GT(sphereClearance(p, pores.location), 0);
+}
+
+TEST(PoreMeshCase, WritesACompleteCase)
+{
+    const fs::path dir = freshDir("poremesh-case");
+    const auto s = readPoreMeshSettings(dict("sides symmetry; background 12;"));
+    const Json c = writePoreMeshCase(dir, simpleCubic(0.216, true), s, defaultTemplateDir());
+    for (const char* f : {"0/U", "0/p", "0.orig/U", "constant/transportProperties", "constant/turbulenceProperties",
+                          "constant/fvOptions", "constant/triSurface/pores.stl", "system/controlDict", "system/fvSchemes",
+                          "system/fvSolution", "system/decomposeParDict", "system/blockMeshDict",
+                          "system/snappyHexMeshDict", "system/driveSettings", "postProcessing/poreMesh/case.json"})
+        EXPECT_TRUE(fs::is_regular_file(dir / f)) << f;
+    const std::string block = readTextFile(dir / "system" / "blockMeshDict");
+    EXPECT_NE(block.find("(12 12 12)"), std::string::npos);
+    EXPECT_NE(block.find("type cyclic"), std::string::npos);
+    EXPECT_NE(block.find("type symmetry"), std::string::npos);
+    EXPECT_NE(readTextFile(dir / "system" / "driveSettings").find("cyclic"), std::string::npos);
+
+    // locationInMesh as written lies outside the sphere.
+    const std::string snappy = readTextFile(dir / "system" / "snappyHexMeshDict");
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(snappy, m, std::regex(R"(locationInMesh \(([^ ]+) ([^ ]+) ([^ )]+)\))")));
+    const Vec3 loc{std::stod(m[1]), std::stod(m[2]), std::stod(m[3])};
+    const double r = c["lengthScale"].get<double>() > 0 ? std::cbrt(3 * 0.216 / (4 * std::numbers::pi)) : 0;
+    EXPECT_GT(norm(loc - Vec3{0.5, 0.5, 0.5}), r);
+    EXPECT_EQ(c["drive"], "bodyForce");
+    fs::remove_all(dir);
+}
+
+TEST(PoreMeshCase, PressureDriveHasNoBodyForce)
+{
+    const fs::path dir = freshDir("poremesh-pressure");
+    const auto s = readPoreMeshSettings(dict("background 8;"));
+    writePoreMeshCase(dir, simpleCubic(0.125, false), s, defaultTemplateDir());
+    EXPECT_FALSE(fs::exists(dir / "constant" / "fvOptions"));
+    EXPECT_NE(readTextFile(dir / "system" / "driveSettings").find("fixedValue"), std::string::npos);
+    fs::remove_all(dir);
+}
+
+TEST(CheckMeshLog, TheLastTimeCounts)
+{
+    const std::string log = "Time = 0\n\nMesh stats\n    cells:            32768\n    Total volume = 1.  Cell volumes OK.\n"
+                            "Number of regions: 1 (OK).\nMesh OK.\n"
+                            "\nTime = 253\n\nMesh stats\n    cells:            25680\n"
+                            "    Min volume = 1e-06. Max volume = 3e-05.  Total volume = 0.78488.  Cell volumes OK.\n"
+                            "    Number of regions: 2 (not OK).\n\nFailed 1 mesh checks.\n";
+    const auto c = parseCheckMeshLog(log);
+    EXPECT_EQ(c.cells, 25680);
+    EXPECT_NEAR(c.totalVolume, 0.78488, 1e-12);
+    EXPECT_EQ(c.regions, 2);
+    EXPECT_EQ(c.failedChecks, 1);
+    EXPECT_FALSE(c.ok);
+}

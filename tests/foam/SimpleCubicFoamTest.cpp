@@ -1,0 +1,65 @@
+// Validation of poreMesh + simpleFoam + foamPermeability on the simple cubic array at c = 0.216
+// against Zick & Homsy (1982), Table 2: k/a^2 = 0.13824. One sphere in a periodic cell, flow in
+// z by a body force, symmetry sides; backgrounds 16/24/32; errors from above, falling, GCI.
+#include "packfoam/core/Log.hpp"
+#include "packfoam/foam/FoamPermeability.hpp"
+#include "packfoam/foam/FoamRunner.hpp"
+#include "packfoam/foam/PoreMesh.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+
+using namespace packfoam;
+using namespace packfoam::foam;
+namespace fs = std::filesystem;
+
+TEST(SimpleCubicFoam, ConvergesToZickHomskyFromAbove)
+{
+    if (!openFoamAvailable())
+        GTEST_SKIP() << "OpenFOAM's blockMesh/snappyHexMesh/checkMesh/simpleFoam are not on PATH; " << openFoamInstallHint;
+    const double c = 0.216, L = 1e-3;
+    const double a = std::cbrt(3 * c / (4 * std::numbers::pi)) * L;
+    const double kExact = 0.13824 * a * a; // Zick & Homsy (1982), Table 2
+    Packing p;
+    p.box.length = {L, L, L};
+    p.box.periodic = {true, true, true};
+    p.spheres.push_back({{L / 2, L / 2, L / 2}, a});
+
+    const std::vector<int> backgrounds{16, 24, 32};
+    std::vector<double> k, err;
+    for (int n : backgrounds) {
+        const fs::path dir = fs::temp_directory_path() / ("packfoam-sc-" + std::to_string(n) + "-" + std::to_string(::getpid()));
+        fs::remove_all(dir);
+        const auto s = readPoreMeshSettings(Dictionary::parse(
+            "flowDirection z; sides symmetry; background " + std::to_string(n) + "; surfaceLevel (0 0);", "poreMeshDict"));
+        writePoreMeshCase(dir, p, s, defaultTemplateDir());
+        const Json mesh = runPoreMeshing(dir);
+        EXPECT_EQ(mesh["regions"].get<int>(), 1);
+        EXPECT_LT(std::abs(mesh["lostFraction"].get<double>()), 0.01) << "background " << n;
+        runSimpleFoam(dir, 1);
+        const Json j = computeFoamPermeability(dir);
+        EXPECT_TRUE(j["converged"].get<bool>()) << "background " << n;
+        k.push_back(j["permeability"].get<double>());
+        err.push_back(k.back() / kExact - 1);
+        std::cout << "background " << n << ": " << j["cells"] << " cells, " << j["iterations"] << " iterations, "
+                  << j["wallTime"] << " s, k error " << formatNumber(100 * err.back(), 3) << " %\n";
+        fs::remove_all(dir);
+    }
+    // Castellated + snapped meshes over-predict k (the reference measured +11.6 % at 16 and +2.4 %
+    // at 32 cells; second order). The bound 3 % at 32 is the target: 2.4-2.7 % measured.
+    for (std::size_t i = 0; i < err.size(); ++i) EXPECT_GT(err[i], 0) << "background " << backgrounds[i];
+    EXPECT_GT(err[0], err[1]);
+    EXPECT_GT(err[1], err[2]);
+    EXPECT_LT(err[2], 0.03);
+    const auto g = gridConvergence(k[2], k[1], k[0], 1.0 / 32, 1.0 / 24, 1.0 / 16);
+    std::cout << "observed order " << formatNumber(g.order, 3) << ", extrapolated error "
+              << formatNumber(100 * (g.extrapolated / kExact - 1), 3) << " %, GCI(32) " << formatNumber(100 * g.gciFine, 3)
+              << " %\n";
+    // Between first and third order, and the extrapolation closer to the exact value than the finest mesh.
+    EXPECT_GT(g.order, 1.0);
+    EXPECT_LT(g.order, 3.5);
+    EXPECT_LT(std::abs(g.extrapolated / kExact - 1), err[2]);
+}
