@@ -28,7 +28,7 @@ static const double growStep = envOr("GS", 1e-3);
 static const double startFraction = envOr("SF", 0.25);
 constexpr double checkInflation = 1e-6; // success: no overlap at radii times (1 + this)
 constexpr double pushInflation = 1e-4;  // the final relaxation runs at radii times (1 + this)
-constexpr double skin = 0.3;            // Verlet skin, in mean radii
+static const double skin = envOr("SKIN", 0.3);            // Verlet skin, in mean radii
 // FIRE parameters (Bitzek et al. 2006, Table: N_min 5, f_inc 1.1, f_dec 0.5, alpha 0.1, f_alpha 0.99).
 static const double fireDt0 = 0.05, fireDtMax = envOr("DTMAX", 0.3);
 constexpr double fireInc = 1.1, fireDec = 0.5;
@@ -83,9 +83,27 @@ public:
             f_[k].assign(n, 0);
             ref_[k].resize(n);
         }
+        std::vector<Vec3> p(n);
         for (std::size_t i = 0; i < n; ++i)
             for (int k = 0; k < 3; ++k)
-                x_[k][i] = uniform(rng, 0, box_.length[k]);
+                p[i][k] = uniform(rng, 0, box_.length[k]);
+        // Number the spheres along a coarse grid so that neighbours are near in memory.
+        const double cell = 4 * rMax_;
+        std::vector<std::pair<std::uint64_t, std::size_t>> order(n);
+        for (std::size_t i = 0; i < n; ++i) {
+            std::uint64_t key = 0;
+            for (int k = 2; k >= 0; --k)
+                key = key * 1048576u + static_cast<std::uint64_t>(p[i][k] / cell);
+            order[i] = {key, i};
+        }
+        std::sort(order.begin(), order.end());
+        std::vector<double> sorted(n);
+        for (std::size_t q = 0; q < n; ++q) {
+            sorted[q] = r_[order[q].second];
+            for (int k = 0; k < 3; ++k)
+                x_[k][q] = p[order[q].second][k];
+        }
+        r_ = std::move(sorted);
         double vol = 0;
         for (double ri : r_)
             vol += sphereVolume(ri);

@@ -159,6 +159,19 @@ private:
                 #pragma GCC unroll 19
                 for (int q = 0; q < 19; ++q) __builtin_prefetch(&f[q * fs + begin + ahead], 1);
             }
+            if (end - begin == block) { // full block: lanes across nodes (SIMD)
+                R d[19][block];
+                #pragma GCC unroll 19
+                for (int q = 0; q < 19; ++q)
+#pragma omp simd
+                    for (std::size_t l = 0; l < block; ++l) d[q][l] = f[q * fs + begin + l];
+                collideTrtLanes<R, static_cast<int>(block)>(d, p);
+                #pragma GCC unroll 19
+                for (int q = 0; q < 19; ++q)
+#pragma omp simd
+                    for (std::size_t l = 0; l < block; ++l) f[D3Q19::opposite(q) * fs + begin + l] = d[q][l];
+                continue;
+            }
             for (std::size_t node = begin; node < end; ++node) {
                 std::array<R, 19> d;
                 #pragma GCC unroll 19
@@ -192,6 +205,27 @@ private:
                     __builtin_prefetch(&f[s[(q - 1) * ss + begin + ahead]], 1);
                 }
             }
+            if (end - begin == block) { // full block: gathers and scatters across nodes (SIMD)
+                R d[19][block];
+#pragma omp simd
+                for (std::size_t l = 0; l < block; ++l) d[0][l] = f[begin + l];
+                #pragma GCC unroll 19
+                for (int q = 1; q < 19; ++q) {
+                    const std::int32_t* from = &s[(D3Q19::opposite(q) - 1) * ss + begin];
+#pragma omp simd
+                    for (std::size_t l = 0; l < block; ++l) d[q][l] = f[from[l]];
+                }
+                collideTrtLanes<R, static_cast<int>(block)>(d, p);
+#pragma omp simd
+                for (std::size_t l = 0; l < block; ++l) f[begin + l] = d[0][l];
+                #pragma GCC unroll 19
+                for (int q = 1; q < 19; ++q) {
+                    const std::int32_t* to = &s[(q - 1) * ss + begin];
+#pragma omp simd
+                    for (std::size_t l = 0; l < block; ++l) f[to[l]] = d[q][l];
+                }
+                continue;
+            }
             for (std::size_t node = begin; node < end; ++node) {
                 std::array<std::int32_t, 19> slot;
                 slot[0] = static_cast<std::int32_t>(node);
@@ -207,7 +241,7 @@ private:
         }
     }
 
-    static constexpr std::size_t block = 64 / sizeof(R) * 2;  ///< nodes per prefetch block (two lines)
+    static constexpr std::size_t block = 64 / sizeof(R) * 2;  ///< nodes per SIMD/prefetch block (two lines)
     static constexpr std::size_t ahead = 2048 / sizeof(R);    ///< prefetch distance: 2 KiB per stream
 
     std::size_t nodes_;

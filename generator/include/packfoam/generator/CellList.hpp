@@ -37,7 +37,7 @@ public:
     {
         Vec3 d = b - a;
         for (int k = 0; k < 3; ++k) {
-            if (box_.periodic[k]) {
+            if (box_.periodic[k] && std::abs(d[k]) > 0.5 * box_.length[k]) {
                 const double length = box_.length[k];
                 d[k] -= length * std::nearbyint(d[k] / length);
             }

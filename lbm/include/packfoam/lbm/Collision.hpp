@@ -71,6 +71,59 @@ inline void collideTrt(std::array<R, 19>& d, const CollisionParameters<R>& p)
     }
 }
 
+/// The same TRT collision on W nodes at once, d[i][lane]: every statement is a loop over lanes,
+/// so the compiler vectorises across nodes. Must agree with collideTrt (tested).
+template <class R, int W>
+inline void collideTrtLanes(R (&d)[19][W], const CollisionParameters<R>& p)
+{
+    R rhoDev[W], rho[W], ux[W], uy[W], uz[W], usq[W], uF[W];
+#pragma omp simd
+    for (int l = 0; l < W; ++l) {
+        R r = 0, jx = 0, jy = 0, jz = 0;
+        #pragma GCC unroll 19
+        for (int i = 0; i < 19; ++i) {
+            r += d[i][l];
+            jx += R(D3Q19::c[i][0]) * d[i][l];
+            jy += R(D3Q19::c[i][1]) * d[i][l];
+            jz += R(D3Q19::c[i][2]) * d[i][l];
+        }
+        const R inv = R(1) / (R(1) + r);
+        rhoDev[l] = r;
+        rho[l] = R(1) + r;
+        ux[l] = (jx + R(0.5) * p.force[0]) * inv;
+        uy[l] = (jy + R(0.5) * p.force[1]) * inv;
+        uz[l] = (jz + R(0.5) * p.force[2]) * inv;
+        usq[l] = ux[l] * ux[l] + uy[l] * uy[l] + uz[l] * uz[l];
+        uF[l] = ux[l] * p.force[0] + uy[l] * p.force[1] + uz[l] * p.force[2];
+    }
+    const R sp = R(1) - R(0.5) * p.omegaPlus;
+    const R sm = R(1) - R(0.5) * p.omegaMinus;
+    const R w0 = R(D3Q19::w[0]);
+#pragma omp simd
+    for (int l = 0; l < W; ++l) {
+        const R eq = w0 * (rhoDev[l] - R(1.5) * rho[l] * usq[l]);
+        d[0][l] += -p.omegaPlus * (d[0][l] - eq) + sp * w0 * (R(-3) * uF[l]);
+    }
+    #pragma GCC unroll 19
+    for (int i = 1; i < 19; i += 2) {
+        const R wi = R(D3Q19::w[i]);
+        const R cx = R(D3Q19::c[i][0]), cy = R(D3Q19::c[i][1]), cz = R(D3Q19::c[i][2]);
+        const R cF = cx * p.force[0] + cy * p.force[1] + cz * p.force[2];
+#pragma omp simd
+        for (int l = 0; l < W; ++l) {
+            const R cu = cx * ux[l] + cy * uy[l] + cz * uz[l];
+            const R eqPlus = wi * (rhoDev[l] + rho[l] * (R(4.5) * cu * cu - R(1.5) * usq[l]));
+            const R eqMinus = wi * rho[l] * R(3) * cu;
+            const R fPlus = R(0.5) * (d[i][l] + d[i + 1][l]);
+            const R fMinus = R(0.5) * (d[i][l] - d[i + 1][l]);
+            const R even = -p.omegaPlus * (fPlus - eqPlus) + sp * wi * (R(9) * cu * cF - R(3) * uF[l]);
+            const R odd = -p.omegaMinus * (fMinus - eqMinus) + sm * wi * R(3) * cF;
+            d[i][l] += even + odd;
+            d[i + 1][l] += even - odd;
+        }
+    }
+}
+
 /// BGK collision (single relaxation time 1/omega): TRT with omega- = omega+.
 template <class R>
 inline void collideBgk(std::array<R, 19>& d, R omega, const std::array<R, 3>& force)
