@@ -33,6 +33,7 @@ endif()
 
 add_subdirectory(core)
 add_subdirectory(generator)
+add_subdirectory(pores)
 add_subdirectory(lbm)
 add_subdirectory(utilities)
 

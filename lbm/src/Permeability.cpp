@@ -39,7 +39,10 @@ LbmSettings readLbmSettings(const Dictionary& d)
     if (collision == "MRT") d.fail("collision", "MRT is not available in this version; use TRT (recommended) or BGK.");
     s.solver.collision = collision == "BGK" ? CollisionModel::Bgk : CollisionModel::Trt;
     // tau: relaxation time, > 0.5; nu = (tau - 1/2)/3 lattice units; default 1 (the paper).
-    s.solver.tau = d.getScalarOr("tau", 1.0, Range{0.5, 50, true, false});
+    s.solver.tau = d.getScalarOr("tau", 1.0);
+    if (!(s.solver.tau > 0.5) || s.solver.tau > 50)
+        d.fail("tau", formatNumber(s.solver.tau) + " is not allowed: the lattice viscosity (tau - 1/2)/3 must be "
+                      "positive; use 0.5 < tau <= 50 (1 is the paper's choice, 0.6 to 1.5 converge fastest).");
     if (s.solver.tau < 0.51)
         warning(d.where("tau") + ": tau " + formatNumber(s.solver.tau) +
                 " is close to 0.5: the viscosity is tiny and the run needs many steps to converge; tau 0.6 to 1.5 is faster.");

@@ -7,6 +7,7 @@
 #include "packfoam/core/Log.hpp"
 #include "packfoam/lbm/Kernel.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -69,7 +70,7 @@ LatticeSolution solveLatticePermeability(const LatticeGeometry& geometry, const 
     const double cs = std::sqrt(D3Q19::cs2);
     const long interval = s.paperCriterion ? 50 : s.checkInterval + s.checkInterval % 2;
 
-    double kPrev = std::nan(""), sumPrev = std::nan("");
+    double kPrev = std::nan(""), sumPrev = std::nan(""), previousChange = std::nan("");
     double stepSeconds = 0;
     auto lastReport = start;
     while (out.steps < s.maxSteps) {
@@ -97,6 +98,7 @@ LatticeSolution solveLatticePermeability(const LatticeGeometry& geometry, const 
             sumPrev = sum;
         }
         kPrev = out.latticePermeability;
+        const double changeNow = out.relativeChange;
         const auto now = Clock::now();
         if (s.progress && (converged || std::chrono::duration<double>(now - lastReport).count() > 2.0)) {
             lastReport = now;
@@ -106,10 +108,16 @@ LatticeSolution solveLatticePermeability(const LatticeGeometry& geometry, const 
                  << " cells^2, relative change " << formatNumber(out.relativeChange, 3) << ", "
                  << formatNumber(mlups, 4) << " MLUPS";
             // Time left from the geometric decay of the change towards the tolerance, else from maxSteps.
-            const double stepsLeft = static_cast<double>(s.maxSteps - out.steps);
-            line << ", at most " << formatNumber(stepsLeft * stepSeconds / out.steps, 3) << " s left";
+            double stepsLeft = static_cast<double>(s.maxSteps - out.steps);
+            const double ratio = out.relativeChange / previousChange;
+            if (ratio > 0 && ratio < 1 && out.relativeChange > s.tolerance)
+                stepsLeft = std::min(stepsLeft, std::ceil(std::log(s.tolerance / out.relativeChange) / std::log(ratio)) *
+                                                    static_cast<double>(interval));
+            if (converged) stepsLeft = 0;
+            line << ", about " << formatNumber(stepsLeft * stepSeconds / out.steps, 3) << " s left";
             info(line.str());
         }
+        previousChange = changeNow;
         if (converged) {
             out.converged = true;
             break;

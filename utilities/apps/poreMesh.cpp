@@ -12,9 +12,11 @@ int main(int argc, char** argv)
     packfoam::foam::PoreMeshOptions options;
     packfoam::addCaseOptions(app, options.caseOptions);
     app.add_flag("--run", options.run, "also run blockMesh, snappyHexMesh -overwrite and checkMesh (log.<app> each)");
-    app.add_option("--parallel", options.parallel, "decompose for N ranks (decomposePar, method simple) after meshing")
+    app.add_option("--parallel", options.parallel,
+                   "with -run: snappyHexMesh on N MPI ranks (decomposePar, mpirun, reconstructParMesh -constant)")
         ->check(CLI::Range(1, 4096));
-    app.add_option("--export", options.exports, "write the mesh as fluent, star, vtk or ensight (repeatable)")
+    app.add_option("--export", options.exports, "write the mesh in metres as fluent, star, vtk or ensight (repeatable); "
+                   "without -run: export the existing mesh only")
         ->check(CLI::IsMember({"fluent", "star", "vtk", "ensight"}));
     app.add_option("--template", options.templateDir, "template case instead of packFoam's foamCase/");
     return packfoam::runApp(app, argc, argv, [&] { packfoam::foam::poreMesh(options); });

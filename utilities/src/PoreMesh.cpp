@@ -156,6 +156,31 @@ std::string driveSettings(const CaseGeometry& g, const PoreMeshSettings& s)
     return o.str();
 }
 
+// Area-averaged pressure on two planes just inside the packing's inlet and outlet faces, so
+// that k with buffers is the packing's own (the empty buffers' pressure drop left out).
+std::string packingFaces(const CaseGeometry& g, const PoreMeshSettings& s)
+{
+    std::ostringstream o;
+    o << "// Included by system/controlDict's functions (#includeIfPresent): pressure on planes at "
+      << axisName(s.flowAxis) << " = " << num(g.packingPlanes[0]) << " and " << num(g.packingPlanes[1]) << ",\n"
+      << "// just inside the packing's faces (the buffers lie outside them).\n";
+    Vec3 normal;
+    normal[s.flowAxis] = 1;
+    const char* names[2] = {"packingInletPressure", "packingOutletPressure"};
+    for (int i = 0; i < 2; ++i) {
+        Vec3 point = 0.5 * (g.lower + g.upper);
+        point[s.flowAxis] = g.packingPlanes[i];
+        o << names[i] << "\n{\n    type            surfaceFieldValue;\n    libs            (fieldFunctionObjects);\n"
+          << "    regionType      sampledSurface;\n    name            " << (i == 0 ? "packingInlet" : "packingOutlet")
+          << ";\n    sampledSurfaceDict\n    {\n        type        cuttingPlane;\n        planeType   pointAndNormal;\n"
+          << "        pointAndNormalDict { point " << vec(point) << "; normal " << vec(normal) << "; }\n"
+          << "        interpolate false;\n    }\n    operation       areaAverage;\n    fields          (p);\n"
+          << "    writeFields     false;\n    log             false;\n    writeControl    timeStep;\n"
+          << "    writeInterval   1;\n}\n\n";
+    }
+    return o.str();
+}
+
 std::string fvOptions(const CaseGeometry& g, const PoreMeshSettings& s)
 {
     Vec3 force;
@@ -226,6 +251,9 @@ CaseGeometry caseGeometry(const Packing& packing, const PoreMeshSettings& s)
     g.lower = lower;
     g.upper = upper;
     g.flowLength = upper[f] - lower[f];
+    g.packingLength = box.length[f] / g.lengthScale;
+    // 0.3 of a background cell inside the faces: off every (refined) cell face of the hex mesh.
+    g.packingPlanes = {0.3 * dx, g.packingLength - 0.3 * dx};
     g.crossSection = (upper[sides[0]] - lower[sides[0]]) * (upper[sides[1]] - lower[sides[1]]);
 
     const Packing eff = effectivePacking(packing, s);
@@ -317,7 +345,8 @@ Json writePoreMeshCase(const fs::path& caseDir, const Packing& packing, const Po
             if (e.is_directory() && (timeFolder || name.rfind("processor", 0) == 0)) fs::remove_all(e.path());
         }
     fs::remove_all(caseDir / "constant" / "polyMesh");
-    for (const char* old : {"flowRate", "inletPressure", "outletPressure", "residuals", "foamPermeability"})
+    for (const char* old : {"flowRate", "inletPressure", "outletPressure", "packingInletPressure",
+                            "packingOutletPressure", "residuals", "foamPermeability"})
         fs::remove_all(caseDir / "postProcessing" / old);
     for (const char* part : {"0.orig", "constant", "system"})
         fs::copy(templateDir / part, caseDir / part, fs::copy_options::recursive | fs::copy_options::overwrite_existing);
@@ -328,6 +357,10 @@ Json writePoreMeshCase(const fs::path& caseDir, const Packing& packing, const Po
     writeTextFile(caseDir / "system" / "snappyHexMeshDict", snappyHexMeshDict(g, s));
     writeTextFile(caseDir / "system" / "driveSettings", driveSettings(g, s));
     writeTextFile(caseDir / "system" / "decomposeParDict", decomposeParDict(std::max(ranks, 2), s.flowAxis));
+    if (s.buffer > 0)
+        writeTextFile(caseDir / "system" / "packingFaces", packingFaces(g, s));
+    else
+        fs::remove(caseDir / "system" / "packingFaces");
     if (g.drive == Drive::bodyForce)
         writeTextFile(caseDir / "constant" / "fvOptions", fvOptions(g, s));
     else
@@ -350,6 +383,8 @@ Json writePoreMeshCase(const fs::path& caseDir, const Packing& packing, const Po
     j["porosity"] = g.porosity;
     j["packingPorosity"] = 1 - unit.solidVolume() / boxVolume;
     j["buffer"] = s.buffer;
+    j["packingLength"] = g.packingLength;
+    if (s.buffer > 0) j["packingPlanes"] = {g.packingPlanes[0], g.packingPlanes[1]};
     j["background"] = s.background;
     j["backgroundCells"] = {g.cells[0], g.cells[1], g.cells[2]};
     j["surfaceLevel"] = {s.surfaceLevel[0], s.surfaceLevel[1]};
@@ -389,10 +424,30 @@ CheckMeshSummary parseCheckMeshLog(const std::string& text)
 
 Json runPoreMeshing(const fs::path& caseDir, int ranks)
 {
-    requireOpenFoam({"blockMesh", "snappyHexMesh", "checkMesh"});
-    const Json caseInfo = readJson(caseDir / "postProcessing" / "poreMesh" / "case.json");
+    if (ranks < 1) throw InputError("-parallel " + std::to_string(ranks) + ": the number of ranks must be >= 1.");
+    requireOpenFoam(ranks > 1 ? std::vector<std::string>{"blockMesh", "decomposePar", "snappyHexMesh", "reconstructParMesh",
+                                                         "checkMesh", "mpirun"}
+                              : std::vector<std::string>{"blockMesh", "snappyHexMesh", "checkMesh"});
+    const fs::path caseJson = caseDir / "postProcessing" / "poreMesh" / "case.json";
+    if (!fs::is_regular_file(caseJson))
+        throw IoError("no " + caseJson.string() + ": the case was not written by poreMesh; run poreMesh -case " +
+                      caseDir.string() + " first.");
+    const Json caseInfo = readJson(caseJson);
+    const int flowAxis = std::string(caseInfo.at("flowDirection"))[0] - 'x';
     const auto block = runFoam(caseDir, {"blockMesh", {}, "", 1});
-    const auto snappy = runFoam(caseDir, {"snappyHexMesh", {"-overwrite"}, "", 1});
+    FoamRunResult snappy;
+    if (ranks == 1) {
+        snappy = runFoam(caseDir, {"snappyHexMesh", {"-overwrite"}, "", 1});
+    } else {
+        // Parallel meshing: decompose the background mesh, snap on every rank, reassemble the
+        // snapped mesh in constant/polyMesh (checkMesh and the exports read it there).
+        for (const auto& e : fs::directory_iterator(caseDir))
+            if (e.is_directory() && e.path().filename().string().rfind("processor", 0) == 0) fs::remove_all(e.path());
+        writeTextFile(caseDir / "system" / "decomposeParDict", decomposeParDict(ranks, flowAxis));
+        runFoam(caseDir, {"decomposePar", {"-force"}, "", 1});
+        snappy = runFoam(caseDir, {"snappyHexMesh", {"-overwrite"}, "", ranks});
+        runFoam(caseDir, {"reconstructParMesh", {"-constant"}, "", 1});
+    }
     const auto check = runFoam(caseDir, {"checkMesh", {}, "", 1});
     const std::string log = readTextFile(check.log);
     const CheckMeshSummary summary = parseCheckMeshLog(log);
@@ -413,6 +468,7 @@ Json runPoreMeshing(const fs::path& caseDir, int ranks)
     r["checkMesh"] = summary.ok ? "Mesh OK" : "failed " + std::to_string(summary.failedChecks) + " checks";
     r["blockMeshTime"] = block.wallSeconds;
     r["snappyHexMeshTime"] = snappy.wallSeconds;
+    r["ranks"] = ranks;
     writeJson(caseDir / "postProcessing" / "poreMesh" / "mesh.json", r);
 
     info("poreMesh: " + std::to_string(summary.cells) + " cells; fluid fraction of the mesh " +
@@ -432,31 +488,94 @@ Json runPoreMeshing(const fs::path& caseDir, int ranks)
     if (!summary.ok)
         throw NumericalError("checkMesh rejects the mesh (" + std::to_string(summary.failedChecks) + " failed checks); see " +
                              checkLog + "; raise background or surfaceLevel, or check constant/triSurface/pores.stl.");
-    if (ranks > 1) {
-        writeTextFile(caseDir / "system" / "decomposeParDict",
-                      decomposeParDict(ranks, std::string(caseInfo.at("flowDirection"))[0] - 'x'));
-        runFoam(caseDir, {"decomposePar", {"-force"}, "", 1});
-    }
     return r;
 }
 
-void exportMesh(const fs::path& caseDir, const std::string& format)
+namespace {
+
+/// While alive, constant/polyMesh/points is in metres (transformPoints -scale lengthScale); the
+/// destructor puts back the exact non-dimensional file the solver uses.
+class MetricPoints {
+public:
+    MetricPoints(const fs::path& caseDir, double lengthScale)
+        : points_(caseDir / "constant" / "polyMesh" / "points"), backup_(caseDir / "constant" / ".points.meshUnits")
+    {
+        if (!fs::is_regular_file(points_))
+            throw IoError("no mesh to export: " + points_.string() + " is missing; run poreMesh -run -case " +
+                          caseDir.string() + " first.");
+        fs::copy_file(points_, backup_, fs::copy_options::overwrite_existing);
+        const std::string s = num(lengthScale);
+        runFoam(caseDir, {"transformPoints", {"-scale", "(" + s + " " + s + " " + s + ")"}, "", 1});
+    }
+    ~MetricPoints()
+    {
+        std::error_code ec;
+        fs::copy_file(backup_, points_, fs::copy_options::overwrite_existing, ec);
+        if (!ec) fs::remove(backup_, ec);
+    }
+    MetricPoints(const MetricPoints&) = delete;
+    MetricPoints& operator=(const MetricPoints&) = delete;
+
+private:
+    fs::path points_, backup_;
+};
+
+} // namespace
+
+std::vector<fs::path> exportMesh(const fs::path& caseDir, const std::string& format)
 {
     std::string program;
     std::vector<std::string> args;
-    if (format == "fluent") program = "foamMeshToFluent";
-    else if (format == "star") program = "foamToStarMesh";
-    else if (format == "vtk") { program = "foamToVTK"; args = {"-latestTime"}; }
-    else if (format == "ensight") { program = "foamToEnsight"; args = {"-latestTime"}; }
-    else
+    const std::string caseName = fs::absolute(caseDir).lexically_normal().filename().string();
+    std::vector<fs::path> files;
+    if (format == "fluent") {
+        program = "foamMeshToFluent";
+        files = {caseDir / "fluentInterface" / (caseName + ".msh")};
+    } else if (format == "star") {
+        program = "foamToStarMesh";
+        args = {"-scale", "1"}; // metres, like the other exports (its default is millimetres)
+        files = {caseDir / "meshExport.cel", caseDir / "meshExport.vrt", caseDir / "meshExport.bnd"};
+    } else if (format == "vtk") {
+        program = "foamToVTK";
+        args = {"-latestTime"};
+        files = {caseDir / "VTK"};
+    } else if (format == "ensight") {
+        program = "foamToEnsight";
+        args = {"-latestTime"};
+        files = {caseDir / "EnSight" / (caseName + ".case"), caseDir / "EnSight" / "geometry"};
+    } else {
         throw InputError("-export " + format + " is not a known format; use fluent, star, vtk or ensight.");
-    runFoam(caseDir, {program, args, "", 1});
-    info("poreMesh: exported the mesh with " + program + " (see log." + program + ")");
+    }
+    requireOpenFoam({program, "transformPoints"});
+    const fs::path caseJson = caseDir / "postProcessing" / "poreMesh" / "case.json";
+    if (!fs::is_regular_file(caseJson))
+        throw IoError("no " + caseJson.string() + ": export needs a case meshed by poreMesh; run poreMesh -run -case " +
+                      caseDir.string() + " first.");
+    const double lengthScale = readJson(caseJson).at("lengthScale").get<double>();
+    {
+        const MetricPoints metres(caseDir, lengthScale);
+        runFoam(caseDir, {program, args, "", 1});
+    }
+    for (const auto& f : files)
+        if (!fs::exists(f))
+            throw ExternalError(program + " ran but did not write " + f.string() + "; see " +
+                                (caseDir / ("log." + program)).lexically_normal().string());
+    info("poreMesh: exported the mesh in metres with " + program + " to " + files.front().string() + " (see log." +
+         program + ")");
+    return files;
 }
 
 void poreMesh(const PoreMeshOptions& options)
 {
     const fs::path caseDir = options.caseOptions.caseDir;
+    if (!options.exports.empty() && !options.run) {
+        // Export only: the existing mesh as it is (rewriting the case would delete it).
+        if (!fs::exists(caseDir / "constant" / "polyMesh" / "owner"))
+            throw InputError("-export without -run exports an existing mesh, but " +
+                             (caseDir / "constant" / "polyMesh").string() + " holds none; add -run.");
+        for (const auto& format : options.exports) exportMesh(caseDir, format);
+        return;
+    }
     const Dictionary dict = Dictionary::readFile(options.caseOptions.dictPath("poreMeshDict"));
     const PoreMeshSettings settings = readPoreMeshSettings(dict);
     const Packing packing = readPackingCsv(caseDir / "constant" / "packing.csv");
@@ -468,8 +587,6 @@ void poreMesh(const PoreMeshOptions& options)
          "; locationInMesh (" + formatNumber(c["locationInMesh"][0].get<double>(), 4) + " " +
          formatNumber(c["locationInMesh"][1].get<double>(), 4) + " " + formatNumber(c["locationInMesh"][2].get<double>(), 4) +
          "), clearance " + formatNumber(c["locationClearance"].get<double>(), 3));
-    if (!options.exports.empty() && !options.run && !fs::exists(caseDir / "constant" / "polyMesh" / "owner"))
-        throw InputError("-export needs a mesh: add -run, or run blockMesh and snappyHexMesh -overwrite first.");
     if (options.run) runPoreMeshing(caseDir, options.parallel);
     for (const auto& format : options.exports) exportMesh(caseDir, format);
 }

@@ -87,6 +87,8 @@ struct CaseGeometry {
     Vec3 lower, upper;          ///< mesh box, buffers included
     std::array<int, 3> cells{}; ///< background cells per axis
     double flowLength = 0;      ///< extent along the flow (buffers included)
+    double packingLength = 0;   ///< extent of the packing along the flow (buffers excluded)
+    std::array<double, 2> packingPlanes{}; ///< flow coordinates of the pressure planes used with buffers
     double crossSection = 0;    ///< area normal to the flow
     double porosity = 0;        ///< of the meshed box (buffers are fluid)
     Drive drive = Drive::pressure;
@@ -120,16 +122,20 @@ struct CheckMeshSummary {
 /// Parses a checkMesh log ("cells:", "Total volume =", "Number of regions:", "Mesh OK.").
 CheckMeshSummary parseCheckMeshLog(const std::string& text);
 
-/// Runs blockMesh, snappyHexMesh -overwrite and checkMesh in the case (log.<app> each),
-/// then decomposePar when ranks > 1; throws if a step fails, if the mesh has several
+/// Runs blockMesh, snappyHexMesh -overwrite and checkMesh in the case (log.<app> each); with
+/// ranks > 1 snappyHexMesh runs on that many MPI ranks (decomposePar, method simple; mpirun;
+/// reconstructParMesh -constant), so constant/polyMesh holds the whole mesh either way. Throws if a step fails, if the mesh has several
 /// regions, if checkMesh rejects it, or if its fluid volume is far from the packing's
 /// porosity (the locationInMesh trap). Returns the report, also written to
 /// postProcessing/poreMesh/mesh.json.
 Json runPoreMeshing(const std::filesystem::path& caseDir, int ranks = 1);
 
-/// Writes the mesh for another code: "fluent" (foamMeshToFluent), "star" (foamToStarMesh),
-/// "vtk" (foamToVTK), "ensight" (foamToEnsight). InputError for another name.
-void exportMesh(const std::filesystem::path& caseDir, const std::string& format);
+/// Writes the mesh, in metres, for another code: "fluent" (foamMeshToFluent:
+/// fluentInterface/<case>.msh), "star" (foamToStarMesh: meshExport.{cel,vrt,bnd}), "vtk"
+/// (foamToVTK: VTK/), "ensight" (foamToEnsight: EnSight/<case>.case, geometry). The solver's
+/// mesh stays non-dimensional (points scaled for the export and restored). Returns the files
+/// written; InputError for another name, ExternalError when the program writes nothing.
+std::vector<std::filesystem::path> exportMesh(const std::filesystem::path& caseDir, const std::string& format);
 
 /// Options of the poreMesh app.
 struct PoreMeshOptions {

@@ -1,0 +1,32 @@
+// Any closed triangulated surface (STL) as the solid: read, check that it is closed, consistently
+// oriented and free of self-intersections, and voxelise it with CGAL's AABB tree
+// (Side_of_triangle_mesh) on the same grid as core's sphere voxeliser.
+#pragma once
+
+#include "packfoam/core/Packing.hpp"
+#include "packfoam/core/StlWriter.hpp"
+#include "packfoam/core/Voxeliser.hpp"
+
+#include <filesystem>
+#include <string>
+
+namespace packfoam::pores {
+
+/// Reads a binary or ASCII STL file into an indexed mesh; vertices with identical coordinates
+/// are merged. Throws IoError when unreadable, InputError when malformed or empty.
+TriangleMesh readStl(const std::filesystem::path& file);
+
+/// Throws InputError naming `source` and the problem when the mesh is open (an edge with one
+/// triangle), non-manifold (an edge with three or more), inconsistently oriented, has a
+/// degenerate triangle, or intersects itself.
+void checkClosedSurface(const TriangleMesh& mesh, const std::string& source);
+
+/// Solid where a cell centre lies inside the closed surface (bounded side), on the grid of
+/// core's voxelise: spacing = longest box edge / N, cells = round(L / spacing).
+VoxelGrid voxeliseSurface(const TriangleMesh& mesh, const Box& box, int cellsAlongLongestEdge,
+                          const std::string& source = "surface");
+
+/// Reads, checks and voxelises an STL file (see the overloads).
+VoxelGrid voxeliseSurface(const std::filesystem::path& stl, const Box& box, int cellsAlongLongestEdge);
+
+} // namespace packfoam::pores

@@ -1,0 +1,267 @@
+// The pore network from the regular triangulation: tangent spheres of the tetrahedra are the
+// pore bodies (coincident ones merged), tangent circles of the shared facets the throats, with
+// the facet's hydraulic radius (Chareyre et al. 2012); periodic axes through image spheres.
+#include "packfoam/pores/PoreNetwork.hpp"
+
+#include "packfoam/core/Error.hpp"
+#include "packfoam/core/Log.hpp"
+#include "packfoam/pores/PoreGeometry.hpp"
+#include "packfoam/pores/RegularTriangulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <string>
+#include <tuple>
+#include <unordered_map>
+
+namespace packfoam::pores {
+
+double PoreNetwork::coordinationNumber() const
+{
+    return pores.empty() ? 0.0 : 2.0 * static_cast<double>(throats.size()) / static_cast<double>(pores.size());
+}
+
+double PoreNetwork::contactNumber() const
+{
+    return spheres == 0 ? 0.0 : 2.0 * static_cast<double>(contacts) / static_cast<double>(spheres);
+}
+
+namespace {
+
+/// The spheres plus their periodic images within `margin` of the faces of periodic axes.
+struct ImagedSpheres {
+    std::vector<Sphere> spheres;
+    std::vector<std::array<int, 3>> shift; ///< of each entry, in box lengths; 0 for originals
+};
+
+ImagedSpheres withImages(const Packing& packing)
+{
+    const Box& box = packing.box;
+    const double rMax = packing.maxRadius();
+    const double spacing = std::cbrt(box.volume() / static_cast<double>(packing.spheres.size()));
+    // Every pore of the box lies in a gap a few sphere spacings across; three spacings or six
+    // radii of images leave its tetrahedra as in the infinite periodic packing.
+    std::array<double, 3> margin{};
+    for (int a = 0; a < 3; ++a)
+        margin[a] = box.periodic[a] ? std::min(box.length[a], std::max(6 * rMax, 3 * spacing)) : 0.0;
+    ImagedSpheres out;
+    out.spheres.reserve(packing.spheres.size() * 2);
+    for (const Sphere& s0 : packing.spheres) {
+        const Vec3 c = box.wrap(s0.centre);
+        for (int sx = -1; sx <= 1; ++sx)
+            for (int sy = -1; sy <= 1; ++sy)
+                for (int sz = -1; sz <= 1; ++sz) {
+                    const std::array<int, 3> s{sx, sy, sz};
+                    Vec3 p = c;
+                    bool keep = true;
+                    for (int a = 0; a < 3 && keep; ++a) {
+                        if (s[a] == 0) continue;
+                        if (!box.periodic[a]) { keep = false; break; }
+                        p[a] += s[a] * box.length[a];
+                        keep = p[a] >= -margin[a] && p[a] <= box.length[a] + margin[a];
+                    }
+                    if (!keep) continue;
+                    out.spheres.push_back({p, s0.radius});
+                    out.shift.push_back(s);
+                }
+    }
+    return out;
+}
+
+/// Finds points within `tol` of each other (minimum image on periodic axes) through a hash grid.
+class PointIndex {
+public:
+    PointIndex(const Box& box, double tol) : box_(box), tol_(tol)
+    {
+        const double h = 8 * tol;
+        for (int a = 0; a < 3; ++a) {
+            count_[a] = box.periodic[a] ? std::max(1L, static_cast<long>(std::floor(box.length[a] / h))) : 0;
+            size_[a] = box.periodic[a] ? box.length[a] / static_cast<double>(count_[a]) : h;
+        }
+    }
+    /// Index of a stored point within tol of p, or -1.
+    int find(const Vec3& p, const std::vector<Pore>& pores) const
+    {
+        const Key k = key(p);
+        for (int dx = -1; dx <= 1; ++dx)
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dz = -1; dz <= 1; ++dz) {
+                    const auto it = buckets_.find(wrapKey({k[0] + dx, k[1] + dy, k[2] + dz}));
+                    if (it == buckets_.end()) continue;
+                    for (int id : it->second)
+                        if (norm(box_.separation(pores[static_cast<std::size_t>(id)].centre, p)) < tol_) return id;
+                }
+        return -1;
+    }
+    void insert(const Vec3& p, int id) { buckets_[key(p)].push_back(id); }
+
+private:
+    using Key = std::array<long, 3>;
+    struct KeyHash {
+        std::size_t operator()(const Key& k) const
+        {
+            std::size_t h = 1469598103934665603ULL;
+            for (long v : k) h = (h ^ static_cast<std::size_t>(v)) * 1099511628211ULL;
+            return h;
+        }
+    };
+    Key key(const Vec3& p) const
+    {
+        Key k{};
+        for (int a = 0; a < 3; ++a) k[a] = static_cast<long>(std::floor(p[a] / size_[a]));
+        return wrapKey(k);
+    }
+    Key wrapKey(Key k) const
+    {
+        for (int a = 0; a < 3; ++a)
+            if (count_[a] > 0) k[a] = ((k[a] % count_[a]) + count_[a]) % count_[a];
+        return k;
+    }
+    Box box_;
+    double tol_;
+    std::array<long, 3> count_{};
+    std::array<double, 3> size_{};
+    std::unordered_map<Key, std::vector<int>, KeyHash> buckets_;
+};
+
+} // namespace
+
+PoreNetwork buildPoreNetwork(const Packing& packing, const NetworkOptions& options)
+{
+    if (packing.spheres.size() < 4)
+        throw InputError("poreNetwork: the packing has " + std::to_string(packing.spheres.size()) +
+                         " spheres; a pore network needs at least 4 spheres not in one plane.");
+    const Box& box = packing.box;
+    PoreNetwork net;
+    net.box = box;
+    net.spheres = packing.spheres.size();
+    double sumR = 0;
+    for (const Sphere& s : packing.spheres) sumR += s.radius;
+    net.meanSphereRadius = sumR / static_cast<double>(packing.spheres.size());
+    net.porosity = 1.0 - packing.volumeFraction();
+
+    const ImagedSpheres all = withImages(packing);
+    const TetraMesh mesh = regularTriangulation(all.spheres);
+    const std::size_t nCells = mesh.cells.size();
+
+    // Tangent sphere of every tetrahedron (unwrapped coordinates).
+    std::vector<Tangent> body(nCells);
+    for (std::size_t c = 0; c < nCells; ++c) {
+        std::array<Sphere, 4> s;
+        for (int i = 0; i < 4; ++i) s[i] = all.spheres[static_cast<std::size_t>(mesh.cells[c][i])];
+        if (auto t = tangentSphere(s)) {
+            body[c] = *t;
+        } else {
+            // Flat tetrahedron: the centroid and the largest sphere about it that stays empty.
+            Vec3 g = (s[0].centre + s[1].centre + s[2].centre + s[3].centre) * 0.25;
+            double r = std::numeric_limits<double>::infinity();
+            for (const Sphere& q : s) r = std::min(r, norm(g - q.centre) - q.radius);
+            body[c] = {g, std::max(0.0, r)};
+        }
+    }
+    auto insideOnWalled = [&](const Vec3& p) {
+        for (int a = 0; a < 3; ++a)
+            if (!box.periodic[a] && (p[a] < 0 || p[a] > box.length[a])) return false;
+        return true;
+    };
+    auto primary = [&](const Vec3& p) {
+        for (int a = 0; a < 3; ++a)
+            if (box.periodic[a] && (p[a] < 0 || p[a] >= box.length[a])) return false;
+        return insideOnWalled(p);
+    };
+
+    // Pores: tetrahedra of the box whose tangent spheres coincide are one pore (five or more
+    // spheres on one tangent sphere, as in the cubic arrays).
+    const double tol = 1e-6 * net.meanSphereRadius;
+    PointIndex index(box, tol);
+    std::vector<int> cellPore(nCells, -1);
+    for (std::size_t c = 0; c < nCells; ++c) {
+        if (!primary(body[c].centre)) continue;
+        const Vec3 w = box.wrap(body[c].centre);
+        int id = index.find(w, net.pores);
+        if (id < 0) {
+            id = static_cast<int>(net.pores.size());
+            net.pores.push_back({w, body[c].radius, 1});
+            index.insert(w, id);
+        } else {
+            Pore& p = net.pores[static_cast<std::size_t>(id)];
+            p.radius = std::max(p.radius, body[c].radius);
+            ++p.tetrahedra;
+        }
+        cellPore[c] = id;
+        ++net.tetrahedra;
+    }
+    if (net.pores.empty())
+        throw InputError("poreNetwork: no pore body lies inside the box; the packing needs at least 4 spheres "
+                         "whose gaps lie in the box.");
+
+    // Throats: every facet between two pores, seen from one side only (pores[0] < pores[1], or
+    // a positive shift to a pore's own image); facets between the same two pores add up.
+    std::map<std::tuple<int, int, int, int, int>, std::size_t> throatOf;
+    for (std::size_t c = 0; c < nCells; ++c) {
+        const int a = cellPore[c];
+        if (a < 0) continue;
+        for (int i = 0; i < 4; ++i) {
+            const int n = mesh.neighbours[c][i];
+            if (n < 0) continue; // the convex hull of a walled axis
+            const Tangent& nb = body[static_cast<std::size_t>(n)];
+            int b = cellPore[static_cast<std::size_t>(n)];
+            if (b < 0) {
+                if (!insideOnWalled(nb.centre)) continue; // beyond a wall: not part of the network
+                b = index.find(box.wrap(nb.centre), net.pores);
+                if (b < 0)
+                    throw NumericalError("poreNetwork: a pore at (" + formatNumber(nb.centre.x) + ", " +
+                                         formatNumber(nb.centre.y) + ", " + formatNumber(nb.centre.z) +
+                                         ") next to the box has no periodic original; the layer of image "
+                                         "spheres is too thin for this packing.");
+            }
+            std::array<int, 3> shift{0, 0, 0};
+            for (int ax = 0; ax < 3; ++ax)
+                if (box.periodic[ax])
+                    shift[ax] = static_cast<int>(
+                        std::lround((nb.centre[ax] - net.pores[static_cast<std::size_t>(b)].centre[ax]) / box.length[ax]));
+            if (a == b && shift == std::array<int, 3>{0, 0, 0}) continue; // inside one merged pore
+            if (a > b || (a == b && shift < std::array<int, 3>{0, 0, 0})) continue; // the other side's
+            std::array<Sphere, 3> f;
+            for (int j = 0, k = 0; j < 4; ++j)
+                if (j != i) f[k++] = all.spheres[static_cast<std::size_t>(mesh.cells[c][j])];
+            const auto circle = tangentCircle(f);
+            const FacetOpening open = facetOpening(f);
+            const auto key = std::make_tuple(a, b, shift[0], shift[1], shift[2]);
+            auto [it, added] = throatOf.try_emplace(key, net.throats.size());
+            if (added) {
+                Throat t;
+                t.pores = {a, b};
+                t.shift = shift;
+                net.throats.push_back(t);
+            }
+            Throat& t = net.throats[it->second];
+            t.radius = std::max(t.radius, circle ? circle->radius : 0.0);
+            t.fluidArea += open.fluidArea;
+            t.wettedPerimeter += open.wettedPerimeter;
+            ++t.facets;
+        }
+    }
+    for (Throat& t : net.throats) {
+        Vec3 d = net.pores[static_cast<std::size_t>(t.pores[1])].centre - net.pores[static_cast<std::size_t>(t.pores[0])].centre;
+        for (int ax = 0; ax < 3; ++ax) d[ax] += t.shift[ax] * box.length[ax];
+        t.length = norm(d);
+    }
+
+    // Contacts: each touching pair is an edge of the triangulation; counting an edge once per
+    // original (non-image) end counts every contact of the periodic packing exactly twice.
+    std::size_t ends = 0;
+    for (const auto& e : mesh.edges) {
+        const Sphere& u = all.spheres[static_cast<std::size_t>(e[0])];
+        const Sphere& v = all.spheres[static_cast<std::size_t>(e[1])];
+        const double gap = norm(u.centre - v.centre) - u.radius - v.radius;
+        if (gap > options.contactTolerance * (u.radius + v.radius)) continue;
+        for (int end : e)
+            if (all.shift[static_cast<std::size_t>(end)] == std::array<int, 3>{0, 0, 0}) ++ends;
+    }
+    net.contacts = ends / 2;
+    return net;
+}
+
+} // namespace packfoam::pores

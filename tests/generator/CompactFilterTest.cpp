@@ -1,0 +1,107 @@
+// Tests of the paper's Algorithms 1-2 (compactPacking): no overlaps, containment, a plausible
+// fraction below pi/6, determinism for a seed, and the errors of Algorithm 2 and bad input.
+#include "packfoam/generator/CompactFilter.hpp"
+
+#include "packfoam/core/Error.hpp"
+#include "packfoam/generator/OverlapCheck.hpp"
+
+#include <gtest/gtest.h>
+
+#include <numbers>
+#include <string>
+
+namespace packfoam {
+namespace {
+
+CompactFilterCoeffs paperCoeffs()
+{
+    CompactFilterCoeffs c;
+    c.noise = 0.05e-3; // [m]
+    c.rho = 1e-7;      // [m]
+    c.overfill = 1.3;
+    c.maxIterations = 1000;
+    return c;
+}
+
+struct Case {
+    std::array<bool, 3> periodic;
+    double rMin, rMax; // [m]
+};
+
+class CompactPackingTest : public ::testing::TestWithParam<Case> {};
+
+TEST_P(CompactPackingTest, IsOverlapFreeContainedAndBelowPiOverSix)
+{
+    const Case c = GetParam();
+    const Box box{{2e-3, 2e-3, 2e-3}, c.periodic};
+    Rng rng(5);
+    const RadiusSampler sample = [&](Rng& g) { return uniform(g, c.rMin, c.rMax); };
+    const CompactResult result = compactPacking(box, sample, 0.5 * (c.rMin + c.rMax), paperCoeffs(), rng);
+    const Packing packing{box, result.spheres, {}};
+    const PackingCheck check = checkPacking(packing);
+    EXPECT_EQ(check.overlaps, 0u);
+    EXPECT_EQ(check.outside, 0u);
+    for (const Sphere& s : result.spheres)
+        for (int k = 0; k < 3; ++k) {
+            EXPECT_GE(s.centre[k] - s.radius, 0.0);
+            EXPECT_LE(s.centre[k] + s.radius, box.length[k]);
+        }
+    EXPECT_NEAR(result.volumeFraction, packing.volumeFraction(), 1e-12);
+    EXPECT_GT(result.volumeFraction, 0.3);
+    EXPECT_LT(result.volumeFraction, std::numbers::pi / 6);
+    EXPECT_GT(result.generated, result.spheres.size());
+}
+
+INSTANTIATE_TEST_SUITE_P(Laws, CompactPackingTest,
+                         ::testing::Values(Case{{false, false, false}, 0.05e-3, 0.15e-3},
+                                           Case{{true, true, true}, 0.05e-3, 0.15e-3},
+                                           Case{{false, false, false}, 0.1e-3, 0.1e-3}));
+
+TEST(CompactPacking, SameSeedSamePacking)
+{
+    const Box box{{1e-3, 1e-3, 1e-3}, {false, false, false}};
+    const RadiusSampler sample = [](Rng& g) { return uniform(g, 0.05e-3, 0.15e-3); };
+    Rng a(9), b(9);
+    const CompactResult ra = compactPacking(box, sample, 0.1e-3, paperCoeffs(), a);
+    const CompactResult rb = compactPacking(box, sample, 0.1e-3, paperCoeffs(), b);
+    ASSERT_EQ(ra.spheres.size(), rb.spheres.size());
+    for (std::size_t i = 0; i < ra.spheres.size(); ++i)
+        EXPECT_EQ(ra.spheres[i].centre, rb.spheres[i].centre);
+}
+
+TEST(CompactPacking, TooFewIterationsIsANumericalErrorNamingTheSphere)
+{
+    const Box box{{1e-3, 1e-3, 1e-3}, {false, false, false}};
+    CompactFilterCoeffs c = paperCoeffs();
+    c.maxIterations = 2; // a third of the gap per move cannot close it below rho in 2 moves
+    Rng rng(1);
+    try {
+        compactPacking(box, [](Rng& g) { return uniform(g, 0.05e-3, 0.15e-3); }, 0.1e-3, c, rng);
+        FAIL() << "expected NumericalError";
+    } catch (const NumericalError& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("sphere "), std::string::npos) << what;
+        EXPECT_NE(what.find("gaps"), std::string::npos) << what;
+        EXPECT_NE(what.find("maxIterations"), std::string::npos) << what;
+    }
+}
+
+TEST(CompactPacking, RejectsBadCoefficients)
+{
+    const Box box{{1e-3, 1e-3, 1e-3}, {false, false, false}};
+    const RadiusSampler sample = [](Rng&) { return 0.1e-3; };
+    Rng rng(1);
+    CompactFilterCoeffs c = paperCoeffs();
+    c.rho = 0;
+    EXPECT_THROW(compactPacking(box, sample, 0.1e-3, c, rng), InputError);
+    c = paperCoeffs();
+    c.noise = -1e-6;
+    EXPECT_THROW(compactPacking(box, sample, 0.1e-3, c, rng), InputError);
+    c = paperCoeffs();
+    c.overfill = 0.9;
+    EXPECT_THROW(compactPacking(box, sample, 0.1e-3, c, rng), InputError);
+    EXPECT_THROW(compactPacking(box, sample, 0, paperCoeffs(), rng), InputError);
+}
+
+} // namespace
+} // namespace packfoam
