@@ -1,8 +1,15 @@
 # Benchmarks (not tests): results go to docs/benchmarks.md; see bench/README.md.
+# bench/<Module>*Bench.cpp links that module: Lbm* → lbm, Pore* → pores, the rest → generator.
 find_package(benchmark REQUIRED)
 file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*Bench.cpp)
 foreach(source ${bench_sources})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE packfoam::generator benchmark::benchmark packfoam_native)
+  set(module packfoam::generator)
+  if(name MATCHES "^Lbm")
+    set(module packfoam::lbm packfoam::generator)
+  elseif(name MATCHES "^Pore" AND TARGET packfoam::pores)
+    set(module packfoam::pores packfoam::generator)
+  endif()
+  target_link_libraries(${name} PRIVATE ${module} benchmark::benchmark packfoam_native)
 endforeach()

@@ -11,15 +11,3 @@ target_link_libraries(packfoam_lbm
 add_executable(lbmPermeability apps/lbmPermeability.cpp)
 target_link_libraries(lbmPermeability PRIVATE packfoam::lbm packfoam_warnings)
 
-# bench/Lbm*Bench.cpp are globbed by bench/CMakeLists.txt after this folder is processed; link
-# them to this library once every directory is configured.
-function(packfoam_link_lbm_benchmarks)
-  foreach(name LbmBench)
-    if(TARGET ${name})
-      target_link_libraries(${name} PRIVATE packfoam::lbm)
-    endif()
-  endforeach()
-endfunction()
-if(PACKFOAM_BUILD_BENCH)
-  cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL packfoam_link_lbm_benchmarks)
-endif()
