@@ -72,9 +72,11 @@ TEST_P(CellListPairs, NeighboursOfAPointIncludeAllCloseOnesOnce)
         cells.forEachNear(q, [&](std::size_t j) { seen.insert(j); });
         for (std::size_t j : seen)
             EXPECT_EQ(seen.count(j), 1u);
-        for (std::size_t j = 0; j < p.size(); ++j)
-            if (norm(box.separation(q, p[j])) < c.cell)
+        for (std::size_t j = 0; j < p.size(); ++j) {
+            if (norm(box.separation(q, p[j])) < c.cell) {
                 EXPECT_EQ(seen.count(j), 1u) << "missed " << j;
+            }
+        }
     }
 }
 

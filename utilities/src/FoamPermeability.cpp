@@ -140,6 +140,22 @@ double relativeChange(const TimeSeries& series, int window)
     return std::abs(last - before) / std::max(std::abs(last), std::numeric_limits<double>::min());
 }
 
+double remainingChange(const TimeSeries& series, int window)
+{
+    const auto n = series.value.size();
+    const auto w = static_cast<std::size_t>(std::max(window, 1));
+    if (n <= 2 * w) return std::numeric_limits<double>::infinity();
+    const double q0 = series.value[n - 1 - 2 * w], q1 = series.value[n - 1 - w], q2 = series.value[n - 1];
+    const double d1 = q1 - q0, d2 = q2 - q1;
+    const double scale = std::max(std::abs(q2), std::numeric_limits<double>::min());
+    if (d2 == 0) return 0;
+    // Geometric tail d2 r / (1 - r), r = d2 / d1 (Aitken's delta-squared); r outside [0, 1) means
+    // the changes neither shrink nor keep their sign: no estimate, not converged.
+    const double r = d1 == 0 ? 1.0 : d2 / d1;
+    if (!(r >= 0 && r < 1)) return std::numeric_limits<double>::infinity();
+    return std::abs(d2) * r / (1 - r) / scale;
+}
+
 double darcyPermeability(double nu, double flowRate, double length, double area, double pressureDrop)
 {
     return nu * flowRate * length / (area * pressureDrop);
@@ -171,7 +187,18 @@ GridConvergence gridConvergence(double f1, double f2, double f3, double h1, doub
 
 Json computeFoamPermeability(const fs::path& caseDir, double wallTime)
 {
-    const Json info_ = readJson(caseDir / "postProcessing" / "poreMesh" / "case.json");
+    if (!fs::is_directory(caseDir))
+        throw IoError("case folder " + caseDir.string() + " does not exist; write and mesh it with poreMesh -case " +
+                      caseDir.string() + " -run first.");
+    const fs::path caseJson = caseDir / "postProcessing" / "poreMesh" / "case.json";
+    if (!fs::is_regular_file(caseJson))
+        throw IoError(caseDir.string() + " was never set up by poreMesh (no " + caseJson.string() +
+                      "); run poreMesh -case " + caseDir.string() + " -run first, then foamPermeability -run.");
+    if (!fs::is_regular_file(caseDir / "constant" / "polyMesh" / "owner") &&
+        !fs::is_directory(caseDir / "postProcessing" / "flowRate"))
+        throw IoError(caseDir.string() + " has no mesh (constant/polyMesh) and no simpleFoam output; run poreMesh -case " +
+                      caseDir.string() + " -run first, then foamPermeability -run.");
+    const Json info_ = readJson(caseJson);
     const Dictionary transport = Dictionary::readFile(caseDir / "constant" / "transportProperties");
     const double nu = transport.getScalar("nu", Range::positive());
 
@@ -179,18 +206,29 @@ Json computeFoamPermeability(const fs::path& caseDir, double wallTime)
     const std::string drive = info_.at("drive");
     const double length = info_.at("flowLength");
     const double area = info_.at("crossSection");
-    double pressureGradient = 0, pressureDrop = 0;
+    double pressureGradient = 0, pressureDrop = 0, wholeDomainDrop = 0;
+    double darcyLength = length;
+    const bool planes = info_.contains("packingPlanes");
     if (drive == "pressure") {
         const TimeSeries pin = readSeries(caseDir, "inletPressure", "surfaceFieldValue.dat", "areaAverage(p)", 1);
         const TimeSeries pout = readSeries(caseDir, "outletPressure", "surfaceFieldValue.dat", "areaAverage(p)", 1);
-        pressureDrop = pin.last() - pout.last();
-        pressureGradient = pressureDrop / length;
+        wholeDomainDrop = pin.last() - pout.last();
+        pressureDrop = wholeDomainDrop;
+        if (planes) {
+            // Buffers: k of the packing alone, from the pressure on planes just inside its faces.
+            const TimeSeries a = readSeries(caseDir, "packingInletPressure", "surfaceFieldValue.dat", "areaAverage(p)", 1);
+            const TimeSeries b = readSeries(caseDir, "packingOutletPressure", "surfaceFieldValue.dat", "areaAverage(p)", 1);
+            pressureDrop = a.last() - b.last();
+            darcyLength = info_.at("packingPlanes")[1].get<double>() - info_.at("packingPlanes")[0].get<double>();
+        }
+        pressureGradient = pressureDrop / darcyLength;
     } else {
         pressureGradient = info_.at("bodyForce");
         pressureDrop = pressureGradient * length;
+        wholeDomainDrop = pressureDrop;
     }
     const double flowRate = q.last();
-    const double kMesh = darcyPermeability(nu, flowRate, length, area, pressureDrop);
+    const double kMesh = darcyPermeability(nu, flowRate, darcyLength, area, pressureDrop);
     const double lengthScale = info_.at("lengthScale");
     const double k = kMesh * lengthScale * lengthScale;
     if (!std::isfinite(k) || k <= 0)
@@ -198,29 +236,37 @@ Json computeFoamPermeability(const fs::path& caseDir, double wallTime)
                              formatNumber(pressureDrop) + " gives k = " + formatNumber(k) +
                              "; the run diverged or flows backwards; see " + (caseDir / "log.simpleFoam").string() + ".");
 
+    // Convergence is judged on the flow rate, the quantity k is made of (the p residual of
+    // SIMPLEC in a pore space plateaus, at a level set by the snapped cells' non-orthogonality,
+    // long after Q has settled, so it is reported but does not decide). Two conditions:
+    // the change over the last window is below 100x the stopping tolerance (the stopping test
+    // compares the window's mean with the current value; the change over the whole window is
+    // 5-10x that), and the geometric extrapolation of the last two windows puts the converged
+    // flow rate within 1e-3 of the current one (catches a slow drift whose per-window change is
+    // small). 1e-3 is far below the discretisation error of any mesh affordable here (>= 0.3 %).
     const int window = info_.value("flowRateWindow", 100);
     const double tolerance = info_.value("flowRateTolerance", 1e-6);
     const double change = relativeChange(q, window);
-    // The stopping test compares the window's mean with the current value (measured: the change
-    // over the whole window is 5-10x that), so 100x the tolerance means a settled flow rate.
+    const double remaining = remainingChange(q, window);
     const double allowed = 100 * tolerance;
-    const bool steady = change <= allowed;
+    const double allowedRemaining = 1e-3;
+    const bool steady = change <= allowed && remaining <= allowedRemaining;
     double pResidual = std::numeric_limits<double>::quiet_NaN();
-    bool residualsFell = true;
     try {
         const TimeSeries pr = readSeries(caseDir, "residuals", "solverInfo.dat", "p_initial", 1);
         pResidual = pr.last();
-        residualsFell = pResidual < 1e-3;
     } catch (const IoError&) {
-        // Residuals are a secondary check; without the function object only the flow rate counts.
+        // Residuals are reported only; without the function object the flow rate decides alone.
     }
-    const bool converged = steady && residualsFell;
+    const bool diverged = !std::isnan(pResidual) && !std::isfinite(pResidual);
+    const bool converged = steady && !diverged;
     if (!converged)
         warning("simpleFoam did not converge: the flow rate changed by " + formatNumber(change, 3) + " (relative) over the last " +
-                std::to_string(window) + " iterations (allowed " + formatNumber(allowed, 3) + ")" +
-                (residualsFell ? std::string() : ", and the p residual is still " + formatNumber(pResidual, 3)) +
-                "; k = " + formatNumber(k, 4) + " m^2 is written with converged false. Raise maxIterations in "
-                "poreMeshDict or check " + (caseDir / "log.simpleFoam").string() + ".");
+                std::to_string(window) + " iterations (allowed " + formatNumber(allowed, 3) + ") and its extrapolated " +
+                "remaining change is " + formatNumber(remaining, 3) + " (allowed " + formatNumber(allowedRemaining, 3) + ")" +
+                (diverged ? std::string(", and the p residual is not finite") : std::string()) + "; k = " +
+                formatNumber(k, 4) + " m^2 is written with converged false. Raise maxIterations in poreMeshDict or check " +
+                (caseDir / "log.simpleFoam").string() + ".");
 
     long cells = cellsFromOwner(caseDir);
     if (cells == 0 && fs::is_regular_file(caseDir / "postProcessing" / "poreMesh" / "mesh.json"))
@@ -241,6 +287,11 @@ Json computeFoamPermeability(const fs::path& caseDir, double wallTime)
     j["flowRate"] = flowRate;
     j["pressureGradient"] = pressureGradient;
     j["flowRateRelativeChange"] = std::isfinite(change) ? change : 1.0;
+    j["flowRateRemainingChange"] = std::isfinite(remaining) ? remaining : 1.0;
+    if (planes) {
+        j["packingPressureDrop"] = pressureDrop;
+        j["permeabilityWholeDomain"] = darcyPermeability(nu, flowRate, length, area, wholeDomainDrop) * lengthScale * lengthScale;
+    }
     if (std::isfinite(pResidual)) j["pResidual"] = pResidual;
     j["background"] = info_.at("background");
     j["surfaceLevel"] = info_.at("surfaceLevel");
@@ -265,7 +316,8 @@ double runSimpleFoam(const fs::path& caseDir, int ranks)
         if (e.is_directory() && parseNumber(name, t) && t > 0) fs::remove_all(e.path());
         if (e.is_directory() && name.rfind("processor", 0) == 0) fs::remove_all(e.path());
     }
-    for (const char* fo : {"flowRate", "inletPressure", "outletPressure", "residuals", "steadyFlowRate"})
+    for (const char* fo : {"flowRate", "inletPressure", "outletPressure", "packingInletPressure", "packingOutletPressure",
+                           "residuals", "steadyFlowRate"})
         fs::remove_all(caseDir / "postProcessing" / fo);
     if (!fs::is_directory(caseDir / "0")) fs::copy(caseDir / "0.orig", caseDir / "0", fs::copy_options::recursive);
 

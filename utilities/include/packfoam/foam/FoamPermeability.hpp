@@ -30,12 +30,19 @@ TimeSeries readFunctionObjectSeries(const std::filesystem::path& caseDir, const 
 /// iterations; +inf when the series is shorter than the window.
 double relativeChange(const TimeSeries& series, int window);
 
+/// Relative distance from the last value to the series' limit, by geometric (Aitken)
+/// extrapolation of the changes over the last two windows; +inf when the series is shorter
+/// than two windows or its changes do not shrink monotonically.
+double remainingChange(const TimeSeries& series, int window);
+
 /// k in mesh units: nu * Q * L / (A * dp).
 double darcyPermeability(double nu, double flowRate, double length, double area, double pressureDrop);
 
 /// Computes k from the case's output and writes permeability.json; `wallTime` < 0 means
-/// "read ClockTime from log.simpleFoam". Warns (and writes converged false) when the flow rate
-/// is not steady or the residuals did not fall; NumericalError for a non-finite or negative k.
+/// "read ClockTime from log.simpleFoam". With buffers, k is the packing's own (pressures on
+/// planes just inside its faces). Warns (and writes converged false) when the flow rate is not
+/// steady (relativeChange and remainingChange) or the residuals are not finite; IoError naming
+/// poreMesh for a case it never set up; NumericalError for a non-finite or negative k.
 Json computeFoamPermeability(const std::filesystem::path& caseDir, double wallTime = -1);
 
 /// Runs simpleFoam in the case, serial or on `ranks` ranks (decomposePar, mpirun,
