@@ -12,7 +12,7 @@ target_include_directories(packfoam_pores PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inc
 # library do not pay CGAL's compile time.
 target_link_libraries(packfoam_pores
   PUBLIC packfoam::core
-  PRIVATE CGAL::CGAL Eigen3::Eigen packfoam_warnings packfoam_native)
+  PRIVATE CGAL::CGAL Eigen3::Eigen packfoam_warnings)
 
 add_executable(poreNetwork apps/poreNetwork.cpp)
 target_link_libraries(poreNetwork PRIVATE packfoam::pores packfoam_warnings)

@@ -208,13 +208,18 @@ CompactResult compactPacking(const Box& box, const RadiusSampler& sampleRadius, 
     // candidate), otherwise the column below is searched. Leaving the region re-gathers.
     CompactedGrid grid(extent, rMax, s.size());
     const double reach = 2 * rMax + coeffs.noise;
-    std::vector<std::int32_t> candidates;
+    // Candidates as structure-of-arrays: lowest point, highest point and centre per axis.
+    std::array<std::vector<double>, 3> cLo, cHi, cMid;
     for (std::size_t m = 0; m < s.size(); ++m) {
         Sphere& me = s[m];
         const double r = me.radius;
         Vec3 regionLo;
         auto gather = [&] {
-            candidates.clear();
+            for (int k = 0; k < 3; ++k) {
+                cLo[k].clear();
+                cHi[k].clear();
+                cMid[k].clear();
+            }
             Vec3 lo, hi;
             for (int k = 0; k < 3; ++k) {
                 regionLo[k] = me.centre[k] - r - reach;
@@ -226,7 +231,11 @@ CompactResult compactPacking(const Box& box, const RadiusSampler& sampleRadius, 
                 for (int k = 0; k < 3; ++k)
                     if (!(o.centre[k] + o.radius > regionLo[k] && o.centre[k] - o.radius < me.centre[k] + r))
                         return;
-                candidates.push_back(i);
+                for (int k = 0; k < 3; ++k) {
+                    cLo[k].push_back(o.centre[k] - o.radius);
+                    cHi[k].push_back(o.centre[k] + o.radius);
+                    cMid[k].push_back(o.centre[k]);
+                }
             });
         };
         gather();
@@ -234,33 +243,41 @@ CompactResult compactPacking(const Box& box, const RadiusSampler& sampleRadius, 
         for (;;) {
             const Vec3 lo{me.centre.x - r, me.centre.y - r, me.centre.z - r};
             const Vec3 hi{me.centre.x + r, me.centre.y + r, me.centre.z + r};
-            Vec3 plane{0, 0, 0};
-            auto consider = [&](std::int32_t i, int only) {
-                const Sphere& o = s[i];
-                bool overlap[3];
-                for (int k = 0; k < 3; ++k)
-                    overlap[k] = o.centre[k] + o.radius > lo[k] && o.centre[k] - o.radius < hi[k];
-                for (int a = 0; a < 3; ++a) {
-                    if (only >= 0 && a != only)
-                        continue;
-                    if (overlap[(a + 1) % 3] && overlap[(a + 2) % 3] && o.centre[a] < me.centre[a])
-                        plane[a] = std::max(plane[a], o.centre[a] + o.radius);
-                }
-            };
-            for (std::int32_t i : candidates)
-                consider(i, -1);
+            // The planes: branch-free over the candidates so that the compiler vectorises it.
+            double px = 0, py = 0, pz = 0;
+            const std::size_t nc = cLo[0].size();
+            const double *lx = cLo[0].data(), *ly = cLo[1].data(), *lz = cLo[2].data();
+            const double *hx = cHi[0].data(), *hy = cHi[1].data(), *hz = cHi[2].data();
+            const double *mx = cMid[0].data(), *my = cMid[1].data(), *mz = cMid[2].data();
+#pragma omp simd reduction(max : px, py, pz)
+            for (std::size_t q = 0; q < nc; ++q) {
+                const bool ox = hx[q] > lo.x && lx[q] < hi.x;
+                const bool oy = hy[q] > lo.y && ly[q] < hi.y;
+                const bool oz = hz[q] > lo.z && lz[q] < hi.z;
+                px = std::max(px, (oy && oz && mx[q] < me.centre.x) ? hx[q] : 0.0);
+                py = std::max(py, (ox && oz && my[q] < me.centre.y) ? hy[q] : 0.0);
+                pz = std::max(pz, (ox && oy && mz[q] < me.centre.z) ? hz[q] : 0.0);
+            }
+            Vec3 plane{px, py, pz};
             for (int a = 0; a < 3; ++a) {
                 if (plane[a] >= regionLo[a])
                     continue;
                 // Nothing within reach: search the column below (rare; near the start only).
                 Vec3 qlo = lo, qhi = hi;
-                qlo[(a + 1) % 3] -= rMax;
-                qlo[(a + 2) % 3] -= rMax;
-                qhi[(a + 1) % 3] += rMax;
-                qhi[(a + 2) % 3] += rMax;
+                const int b = (a + 1) % 3, c = (a + 2) % 3;
+                qlo[b] -= rMax;
+                qlo[c] -= rMax;
+                qhi[b] += rMax;
+                qhi[c] += rMax;
                 grid.forEachBelow(
                     a, std::min(me.centre[a], regionLo[a] + rMax), qlo, qhi,
-                    [&](std::int32_t i) { consider(i, a); },
+                    [&](std::int32_t i) {
+                        const Sphere& o = s[i];
+                        if (o.centre[b] + o.radius > lo[b] && o.centre[b] - o.radius < hi[b] &&
+                            o.centre[c] + o.radius > lo[c] && o.centre[c] - o.radius < hi[c] &&
+                            o.centre[a] < me.centre[a])
+                            plane[a] = std::max(plane[a], o.centre[a] + o.radius);
+                    },
                     [&](double top) { return top <= plane[a]; });
             }
             Vec3 gap;

@@ -61,6 +61,7 @@ class Pusher {
 public:
     Pusher(const Box& box, std::vector<double> radii, Rng& rng) : r_(std::move(radii))
     {
+        drawn_ = r_;
         const std::size_t n = r_.size();
         double sum = 0;
         for (double ri : r_)
@@ -87,7 +88,7 @@ public:
             order[i] = {key, i};
         }
         std::sort(order.begin(), order.end());
-        std::vector<double> sorted(n);
+        std::vector<double> sorted(n), sortedDrawn(n);
         for (int k = 0; k < 3; ++k) {
             x_[k].resize(n);
             d_[k].assign(n, 0);
@@ -95,10 +96,12 @@ public:
         }
         for (std::size_t q = 0; q < n; ++q) {
             sorted[q] = r_[order[q].second];
+            sortedDrawn[q] = drawn_[order[q].second];
             for (int k = 0; k < 3; ++k)
                 x_[k][q] = p[order[q].second][k];
         }
         r_ = std::move(sorted);
+        drawn_ = std::move(sortedDrawn);
         double vol = 0;
         for (double ri : r_)
             vol += sphereVolume(ri);
@@ -146,7 +149,7 @@ public:
                 if (box_.periodic[k] && !(c[k] >= 0 && c[k] < length))
                     c[k] = 0;
             }
-            out[i] = {c, r_[i] * unit_};
+            out[i] = {c, drawn_[i]}; // the radius exactly as drawn
         }
         return out;
     }
@@ -260,7 +263,8 @@ private:
     }
 
     Box box_;
-    std::vector<double> r_;
+    std::vector<double> r_;     ///< radii in mean radii
+    std::vector<double> drawn_; ///< the same radii as drawn [m]
     double unit_ = 1, rMax_ = 0, baseFraction_ = 0;
     std::array<std::vector<double>, 3> x_, d_, ref_;
     std::vector<std::array<std::uint32_t, 2>> pairs_;
@@ -332,7 +336,8 @@ namespace {
 /// One densification to a target; the result, or nothing with `failure` set. Adds the sweeps.
 std::optional<DensifyResult> attemptFraction(const Box& box, const RadiusSampler& sampleRadius,
                                              double targetFraction, const DensifyCoeffs& coeffs,
-                                             Rng& rng, long& sweeps, std::string& failure)
+                                             Rng& rng, long& sweeps, std::string& failure,
+                                             bool diagnose)
 {
     Pusher system(box, drawRadii(sampleRadius, targetFraction * box.volume(), rng), rng);
     const double start = std::cbrt(std::max(startFraction, targetFraction) / system.baseFraction());
@@ -340,11 +345,20 @@ std::optional<DensifyResult> attemptFraction(const Box& box, const RadiusSampler
     sweeps += out.sweeps;
     if (!out.reached) {
         const bool ranOut = out.sweeps >= coeffs.maxSweeps;
+        double inner = out.inner;
+        if (!ranOut && diagnose) {
+            // Held at the target the pack cannot open; let the outer radii shrink to where it
+            // jams, so that the message states the fraction this protocol does reach.
+            const PushOutcome jam = push(system, 1.0, std::numeric_limits<double>::infinity(),
+                                         coeffs, coeffs.maxSweeps - out.sweeps);
+            sweeps += jam.sweeps;
+            inner = std::max(inner, jam.inner);
+        }
         std::ostringstream msg;
         msg.precision(4);
         msg << "densify: could not reach volumeFraction " << system.baseFraction()
             << " without overlaps: the packing " << (ranOut ? "ran out of densifyCoeffs.maxSweeps" : "jammed")
-            << " at a volume fraction of " << system.fraction(std::min(1.0, out.inner))
+            << " at a volume fraction of " << system.fraction(std::min(1.0, inner))
             << " (largest overlap-free) after " << out.sweeps << " sweeps; lower volumeFraction"
             << (ranOut ? " or raise maxSweeps" : "") << ", or leave it out to get the jamming fraction";
         failure = msg.str();
@@ -375,7 +389,7 @@ DensifyResult densifyToFraction(const Box& box, const RadiusSampler& sampleRadiu
     long sweeps = 0;
     std::string failure;
     std::optional<DensifyResult> result =
-        attemptFraction(box, sampleRadius, targetFraction, coeffs, rng, sweeps, failure);
+        attemptFraction(box, sampleRadius, targetFraction, coeffs, rng, sweeps, failure, true);
     if (!result)
         throw NumericalError(failure);
     return *result;
@@ -402,7 +416,7 @@ DensifyResult densifyToJamming(const Box& box, const RadiusSampler& sampleRadius
         std::string failure;
         Rng trial(rng());
         std::optional<DensifyResult> result =
-            attemptFraction(box, sampleRadius, target, rest, trial, sweeps, failure);
+            attemptFraction(box, sampleRadius, target, rest, trial, sweeps, failure, false);
         if (result) {
             best = std::move(result);
             target = std::min(0.89, target * 1.0025);

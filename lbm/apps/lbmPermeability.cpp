@@ -1,14 +1,23 @@
-// lbmPermeability: Darcy permeability of a sphere packing with a D3Q19 lattice Boltzmann solver.
+// lbmPermeability: Darcy permeability of a packing or voxel image with a D3Q19 lattice Boltzmann
+// solver (TRT or BGK, Bouzidi or halfway walls, pressure or body-force drive; seed paper Section 5).
 #include "packfoam/core/AppArgs.hpp"
 #include "packfoam/lbm/Permeability.hpp"
 
 int main(int argc, char** argv)
 {
     CLI::App app{"lbmPermeability: Darcy permeability of a packing with a D3Q19 lattice Boltzmann solver (TRT or BGK).\n"
-                 "Reads <case>/system/lbmDict and constant/packing.csv; writes "
-                 "postProcessing/lbmPermeability/{permeability.json,fields.vti}.",
+                 "Reads <case>/system/lbmDict and constant/packing.csv (or a voxel image); writes "
+                 "postProcessing/lbmPermeability/{permeability.json,fields.vti}.\n"
+                 "Ctrl-C stops at the next check and writes checkpoint.bin; -restart continues from it "
+                 "(exit code 130 after an interrupted run).",
                  "lbmPermeability"};
     packfoam::CaseOptions options;
     packfoam::addCaseOptions(app, options);
-    return packfoam::runApp(app, argc, argv, [&] { packfoam::lbm::runLbmPermeability(options); });
+    bool restart = false;
+    app.add_flag("--restart", restart, "continue from postProcessing/lbmPermeability/checkpoint.bin");
+    bool interrupted = false;
+    const int rc = packfoam::runApp(app, argc, argv, [&] {
+        interrupted = packfoam::lbm::runLbmPermeability(options, restart) == packfoam::lbm::RunOutcome::Interrupted;
+    });
+    return rc == 0 && interrupted ? 130 : rc;
 }

@@ -1,6 +1,8 @@
 // The fast kernel: fluid nodes only, the AA pattern in place (Bailey et al. 2009) on one
 // structure-of-arrays buffer with padded strides, OpenMP, and populations stored as f_i - w_i
 // so that float keeps its digits at Stokes-flow forcing (Lehmann et al. 2022, FluidX3D).
+// Interpolated bounce-back (Bouzidi et al. 2001; Ginzburg & d'Humieres 2003) and density planes are a correction of the
+// bounced values after each half-step, from the locations the AA pattern left them in.
 #include "packfoam/lbm/Kernel.hpp"
 
 #include "packfoam/core/Error.hpp"
@@ -76,6 +78,23 @@ public:
             #pragma GCC unroll 19
             for (int q = 0; q < 18; ++q) s[q * ss + node] = slots[q * ss + node];
         }
+        buildLinkCorrections(lattice);
+    }
+
+    std::vector<double> state() const override
+    {
+        std::vector<double> out(19 * nodes_);
+        for (int q = 0; q < 19; ++q)
+            for (std::size_t node = 0; node < nodes_; ++node) out[q * nodes_ + node] = f_.data()[q * stride_ + node];
+        return out;
+    }
+
+    void setState(const std::vector<double>& state) override
+    {
+        checkStateSize(state, nodes_);
+        for (int q = 0; q < 19; ++q)
+            for (std::size_t node = 0; node < nodes_; ++node)
+                f_.data()[q * stride_ + node] = static_cast<R>(state[q * nodes_ + node]);
     }
 
     void advance(long steps) override
@@ -83,7 +102,9 @@ public:
         steps += steps % 2;
         for (long s = 0; s < steps; s += 2) {
             evenStep();
+            correctLinks(odd_);
             oddStep();
+            correctLinks(even_);
         }
     }
 
@@ -139,7 +160,9 @@ public:
     std::size_t nodeCount() const override { return nodes_; }
     double bytesPerNode() const override
     {
-        return static_cast<double>(19 * stride_ * sizeof(R) + 18 * slotStride_ * sizeof(std::int32_t)) /
+        const double links = static_cast<double>(even_.target.size() + odd_.target.size());
+        return (static_cast<double>(19 * stride_ * sizeof(R) + 18 * slotStride_ * sizeof(std::int32_t)) +
+                links * (3 * sizeof(std::int32_t) + 5 * sizeof(R))) /
                static_cast<double>(nodes_);
     }
 
@@ -241,6 +264,84 @@ private:
         }
     }
 
+    /// One corrected link per entry: f[target] = a f[target] + b f[upstream] + b2 f[landed] + c,
+    /// where f[target] holds the bounced f*_q(x), f[upstream] f*_q(x - c_q) streamed into x and
+    /// f[landed] f*_o(x) where it went.
+    struct LinkCorrections {
+        std::vector<std::int32_t> target, upstream, landed;
+        std::vector<R> a, b, b2, c;
+        std::vector<R> scratch;
+    };
+
+    /// Tables for the two phases: before an even half-step node x reads f_q at q*stride + x and
+    /// its f*_q has landed at slot q of x; before an odd one x reads f_q at slot opposite(q) of x
+    /// and its f*_q has landed at opposite(q)*stride + x.
+    void buildLinkCorrections(const SparseLattice& lattice)
+    {
+        const std::int32_t* s = slots_.data();
+        const auto fs = static_cast<std::int32_t>(stride_);
+        const auto ss = static_cast<std::int64_t>(slotStride_);
+        for (const auto& l : lattice.specialLinks()) {
+            const int q = l.q, o = D3Q19::opposite(q);
+            const std::int32_t x = l.node;
+            const auto slot = [&](int p) { return s[(p - 1) * ss + x]; };
+            double a = 1, b = 0, b2 = 0, c = 0;
+            const double dl = l.link.delta;
+            switch (l.link.kind) {
+            case BoundaryLink::Kind::Pressure:
+                a = -1;
+                c = 2 * D3Q19::w[q] * l.link.rhoDev; // anti-bounce-back, Stokes limit
+                break;
+            case BoundaryLink::Kind::Central:         // Ginzburg & d'Humieres (2003), CLI
+                b = (1 - 2 * dl) / (1 + 2 * dl);
+                b2 = -b;
+                break;
+            case BoundaryLink::Kind::Bouzidi:
+                if (dl < 0.5) {
+                    if (!l.link.upstreamFluid) continue; // halfway is the fallback
+                    a = 2 * dl;                          // Bouzidi et al. (2001), Eq. (5), q < 1/2
+                    b = 1 - 2 * dl;
+                } else {
+                    a = 1 / (2 * dl);                    // Eq. (5), q >= 1/2
+                    b2 = (2 * dl - 1) / (2 * dl);
+                }
+                break;
+            case BoundaryLink::Kind::Halfway: continue;
+            }
+            even_.target.push_back(o * fs + x);
+            even_.upstream.push_back(q * fs + x);
+            even_.landed.push_back(slot(o));
+            odd_.target.push_back(slot(q));
+            odd_.upstream.push_back(slot(o));
+            odd_.landed.push_back(q * fs + x);
+            for (LinkCorrections* t : {&even_, &odd_}) {
+                t->a.push_back(static_cast<R>(a));
+                t->b.push_back(static_cast<R>(b));
+                t->b2.push_back(static_cast<R>(b2));
+                t->c.push_back(static_cast<R>(c));
+            }
+        }
+        even_.scratch.resize(even_.target.size());
+        odd_.scratch.resize(odd_.target.size());
+    }
+
+    /// Gathers every corrected value first, then writes them: a link's source may be another
+    /// link's target.
+    void correctLinks(LinkCorrections& t)
+    {
+        const std::size_t count = t.target.size();
+        if (count == 0) return;
+        R* __restrict f = f_.data();
+        R* __restrict tmp = t.scratch.data();
+#pragma omp parallel if (count >= parallelNodes)
+        {
+#pragma omp for schedule(static)
+            for (std::size_t l = 0; l < count; ++l) tmp[l] = t.a[l] * f[t.target[l]] + t.b[l] * f[t.upstream[l]] + t.b2[l] * f[t.landed[l]] + t.c[l];
+#pragma omp for schedule(static)
+            for (std::size_t l = 0; l < count; ++l) f[t.target[l]] = tmp[l];
+        }
+    }
+
     static constexpr std::size_t block = 64 / sizeof(R) * 2;  ///< nodes per SIMD/prefetch block (two lines)
     static constexpr std::size_t ahead = 2048 / sizeof(R);    ///< prefetch distance: 2 KiB per stream
 
@@ -250,9 +351,18 @@ private:
     CollisionParameters<R> p_;
     AlignedBuffer<R> f_;                ///< f_q - w_q of node n at [q * stride_ + n]
     AlignedBuffer<std::int32_t> slots_; ///< AA targets, [(q-1) * slotStride_ + n]
+    LinkCorrections even_;              ///< applied after the odd half-step
+    LinkCorrections odd_;               ///< applied after the even half-step
 };
 
 } // namespace
+
+void checkStateSize(const std::vector<double>& state, std::size_t nodes)
+{
+    if (state.size() != 19 * nodes)
+        throw InputError("a lattice state of " + std::to_string(state.size()) + " values does not fit this lattice of " +
+                         std::to_string(nodes) + " fluid nodes (19 each); it belongs to another geometry or resolution.");
+}
 
 template <class R>
 std::unique_ptr<Kernel> makeAaKernel(const SparseLattice& lattice, const CollisionParameters<double>& p)

@@ -1,4 +1,5 @@
-// Lattice geometry, percolation check (breadth-first search over D3Q19 links) and the sparse
+// Lattice geometry, exact sphere-link cuts for interpolated bounce-back (Bouzidi, Firdaouss &
+// Lallemand 2001; Ginzburg & d'Humieres 2003), percolation check (breadth-first search over D3Q19 links) and the sparse
 // fluid-node lattice with the AA pattern's neighbour slots (Bailey et al. 2009).
 #include "packfoam/lbm/Lattice.hpp"
 
@@ -6,6 +7,7 @@
 #include "packfoam/lbm/D3Q19.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <numeric>
 #include <string>
@@ -44,6 +46,107 @@ std::optional<std::size_t> LatticeGeometry::neighbour(int i, int j, int k, const
         p[a] = (p[a] + cells[a]) % cells[a];
     }
     return index(p[0], p[1], p[2]);
+}
+
+bool LatticeGeometry::isFluidLink(std::size_t cell, int q) const
+{
+    const auto p = coordinates(cell);
+    const auto m = neighbour(p[0], p[1], p[2], D3Q19::c[q]);
+    return m && !solid[*m];
+}
+
+BoundaryLink LatticeGeometry::boundaryLink(std::size_t cell, int q) const
+{
+    BoundaryLink link;
+    const auto p = coordinates(cell);
+    const auto& c = D3Q19::c[q];
+    if (pressurePlanes) {
+        const int a = pressurePlanes->axis;
+        const int t = p[a] + c[a];
+        if (t < 0 || t >= cells[a]) {
+            for (int b = 0; b < 3; ++b) {
+                const int u = p[b] + c[b];
+                if (b != a && (u < 0 || u >= cells[b]) && !periodic[b]) return link; // corner: the side wall wins
+            }
+            link.kind = BoundaryLink::Kind::Pressure;
+            link.rhoDev = t < 0 ? pressurePlanes->inletRhoDev : pressurePlanes->outletRhoDev;
+            return link;
+        }
+    }
+    const auto m = neighbour(p[0], p[1], p[2], c);
+    if (!m || !solid[*m] || wallCuts.empty()) return link;
+    const auto it = std::lower_bound(wallCuts.begin(), wallCuts.end(), std::pair{cell, q}, [](const WallCut& w, const auto& key) {
+        return w.cell < key.first || (w.cell == key.first && w.q < key.second);
+    });
+    if (it == wallCuts.end() || it->cell != cell || it->q != q || it->delta == 0.5) return link;
+    link.kind = BoundaryLink::Kind::Bouzidi;
+    link.delta = it->delta;
+    const auto up = neighbour(p[0], p[1], p[2], D3Q19::c[D3Q19::opposite(q)]);
+    link.upstreamFluid = up && !solid[*up];
+    if (interpolation == WallInterpolation::Central && link.upstreamFluid) link.kind = BoundaryLink::Kind::Central;
+    return link;
+}
+
+std::vector<WallCut> computeWallCuts(const Packing& packing, const LatticeGeometry& g, double h)
+{
+    // Candidates (cell * 19 + q, t) from every sphere image near the grid, then the smallest t per link.
+    std::vector<std::pair<std::uint64_t, double>> candidates;
+    const Box& box = packing.box;
+    for (const Sphere& sphere : packing.spheres) {
+        std::array<std::array<int, 3>, 3> shifts{};
+        std::array<int, 3> count{};
+        for (int a = 0; a < 3; ++a) {
+            shifts[a][count[a]++] = 0;
+            if (!(box.periodic[a] || g.periodic[a])) continue;
+            const double L = box.length[a], reach = sphere.radius + 1.5 * h;
+            if (sphere.centre[a] - reach < 0) shifts[a][count[a]++] = 1;
+            if (sphere.centre[a] + reach > L) shifts[a][count[a]++] = -1;
+        }
+        const double r = sphere.radius, r2 = r * r;
+        for (int ix = 0; ix < count[0]; ++ix)
+            for (int iy = 0; iy < count[1]; ++iy)
+                for (int iz = 0; iz < count[2]; ++iz) {
+                    const Vec3 centre{sphere.centre.x + shifts[0][ix] * box.length.x,
+                                      sphere.centre.y + shifts[1][iy] * box.length.y,
+                                      sphere.centre.z + shifts[2][iz] * box.length.z};
+                    // Fluid cells whose centre is within one link (sqrt 2 h) of the sphere.
+                    std::array<int, 3> lo{}, hi{};
+                    for (int a = 0; a < 3; ++a) {
+                        lo[a] = std::max(0, static_cast<int>(std::floor((centre[a] - r) / h - 2)));
+                        hi[a] = std::min(g.cells[a] - 1, static_cast<int>(std::ceil((centre[a] + r) / h + 1)));
+                    }
+                    for (int k = lo[2]; k <= hi[2]; ++k)
+                        for (int j = lo[1]; j <= hi[1]; ++j)
+                            for (int i = lo[0]; i <= hi[0]; ++i) {
+                                const std::size_t cell = g.index(i, j, k);
+                                if (g.solid[cell]) continue;
+                                const Vec3 x0{(i + 0.5) * h - centre.x, (j + 0.5) * h - centre.y, (k + 0.5) * h - centre.z};
+                                const double c0 = dot(x0, x0) - r2;
+                                if (c0 > 4 * h * (r + h)) continue; // farther than sqrt(2) h from the surface
+                                for (int q = 1; q < D3Q19::q; ++q) {
+                                    const auto m = g.neighbour(i, j, k, D3Q19::c[q]);
+                                    if (!m || !g.solid[*m]) continue;
+                                    // |x0 + t d|^2 = r^2 with d = c_q h: the first root in [0, 1].
+                                    const Vec3 d{D3Q19::c[q][0] * h, D3Q19::c[q][1] * h, D3Q19::c[q][2] * h};
+                                    const double a2 = dot(d, d), b = dot(x0, d);
+                                    const double disc = b * b - a2 * c0;
+                                    if (disc < 0) continue;
+                                    const double t = (-b - std::sqrt(disc)) / a2;
+                                    if (t < -1e-12 || t > 1 + 1e-12) continue;
+                                    candidates.emplace_back(static_cast<std::uint64_t>(cell) * 19 + static_cast<std::uint64_t>(q),
+                                                            std::clamp(t, 1e-3, 1.0));
+                                }
+                            }
+                }
+    }
+    std::sort(candidates.begin(), candidates.end());
+    std::vector<WallCut> cuts;
+    for (std::size_t n = 0; n < candidates.size(); ++n) {
+        if (n > 0 && candidates[n].first == candidates[n - 1].first) continue; // sorted: the first is the smallest t
+        cuts.push_back({static_cast<std::size_t>(candidates[n].first / 19), static_cast<int>(candidates[n].first % 19),
+                        candidates[n].second});
+    }
+    return cuts;
 }
 
 std::optional<std::string> findPercolationFailure(const LatticeGeometry& g, int axis)
@@ -127,6 +230,22 @@ std::vector<std::int32_t> SparseLattice::aaSlots(std::size_t stride, std::size_t
         }
     }
     return slots;
+}
+
+std::vector<SparseLattice::SpecialLink> SparseLattice::specialLinks() const
+{
+    std::vector<SpecialLink> links;
+    const auto& g = geometry_;
+    if (g.wallCuts.empty() && !g.pressurePlanes) return links;
+    for (std::size_t node = 0; node < nodeCount(); ++node) {
+        const auto cell = static_cast<std::size_t>(cellOfNode_[node]);
+        for (int q = 1; q < D3Q19::q; ++q) {
+            if (g.isFluidLink(cell, q)) continue;
+            const BoundaryLink link = g.boundaryLink(cell, q);
+            if (link.kind != BoundaryLink::Kind::Halfway) links.push_back({static_cast<std::int32_t>(node), q, link});
+        }
+    }
+    return links;
 }
 
 } // namespace packfoam::lbm

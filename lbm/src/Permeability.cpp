@@ -1,6 +1,6 @@
-// lbmPermeability: dictionary keys, voxelisation, forcing for the Stokes regime, result files.
-// Darcy permeability k = nu U / F (lattice) times dx^2 (Units); Kozeny-Carman (Carman 1937)
-// estimates k only to pick the force.
+// lbmPermeability: dictionary keys, voxelisation or voxel image, forcing for the Stokes regime,
+// result files, SIGINT checkpoints. Darcy permeability k = nu U / F (lattice) times dx^2 (Units);
+// Kozeny-Carman (Carman 1937) estimates k only to pick the force.
 #include "packfoam/lbm/Permeability.hpp"
 
 #include "packfoam/core/AtomicFile.hpp"
@@ -12,7 +12,11 @@
 #include "packfoam/lbm/Units.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <csignal>
+#include <cstring>
 #include <cmath>
+#include <fstream>
 
 namespace packfoam::lbm {
 
@@ -21,19 +25,57 @@ LbmSettings readLbmSettings(const Dictionary& d)
     LbmSettings s;
     // packing: word or "string"; the packing CSV relative to the case; default constant/packing.csv.
     if (auto p = d.findWord("packing")) s.packing = *p;
-    // resolution: integer >= 4; lattice cells along the longest box edge; default 64.
-    s.resolution = static_cast<int>(d.getIntOr("resolution", 64, Range::closed(4, 2048)));
+    // image: word or "string"; a voxel image instead of the packing, relative to the case:
+    // a .vti (VTK XML ImageData, raw appended, UInt8 cell array "solid", as packSpheres writes
+    // with `voxels N;`) or raw bytes (any other name: one UInt8 per voxel, x fastest, 0 fluid,
+    // else solid) with `dims (nx ny nz);` and `voxelSize` [m]. No default.
+    if (auto image = d.findWord("image")) {
+        if (d.found("packing"))
+            d.fail("image", "and packing are both given; keep one: the packing CSV or the voxel image.");
+        s.image = *image;
+        if (s.image->extension() != ".vti") {
+            // dims: list of 3 integers >= 1; the raw image's voxels along x, y, z; required for raw.
+            if (!d.found("dims"))
+                d.fail("image", "\"" + *image + "\" is read as raw bytes and needs dims (nx ny nz) and voxelSize [m]; "
+                                "add them, or give a .vti file.");
+            const auto dims = d.getScalarList("dims", 3);
+            for (int a = 0; a < 3; ++a) {
+                if (dims[a] < 1 || dims[a] != std::floor(dims[a]) || dims[a] > 4096)
+                    d.fail("dims", "(" + formatNumber(dims[0]) + " " + formatNumber(dims[1]) + " " + formatNumber(dims[2]) +
+                                       ") is not allowed; give three whole numbers from 1 to 4096.");
+                s.imageCells[a] = static_cast<int>(dims[a]);
+            }
+            // voxelSize: > 0 [m]; the edge of one cubic voxel of a raw image; required for raw.
+            s.voxelSize = d.getScalar("voxelSize", Range::positive());
+        }
+        if (d.found("resolution"))
+            warning(d.where("resolution") + ": resolution is ignored: the image sets the lattice, one node per voxel.");
+    }
+    // resolution: integer >= 4; lattice cells along the longest box edge; default 64 (packing only).
+    if (!s.image) s.resolution = static_cast<int>(d.getIntOr("resolution", 64, Range::closed(4, 2048)));
     // flowDirection: x | y | z; the axis of the mean flow; default z (the paper).
     const std::string axis = d.getChoice("flowDirection", {"x", "y", "z"}, "z");
     s.solver.flowAxis = axis[0] - 'x';
     // sides: wall | periodic; the four faces parallel to the flow; default wall (the paper's duct).
     s.wallSides = d.getChoice("sides", {"wall", "periodic"}, "wall") == "wall";
-    // drive: bodyForce; periodic along the flow with a uniform force (Guo forcing). `pressure`
-    // (inlet/outlet density planes) is not available in this version and is refused.
-    const std::string drive = d.getChoice("drive", {"bodyForce", "pressure"}, "bodyForce");
-    if (drive == "pressure")
-        d.fail("drive", "pressure (inlet/outlet density planes) is not available in this version; use "
-                        "drive bodyForce, which gives the same Darcy permeability on a periodic flow axis.");
+    // drive: pressure | bodyForce; default pressure (the paper, Palabos). pressure: density
+    // planes on the two faces normal to the flow (anti-bounce-back, Ginzburg et al. 2008), the
+    // flow axis not periodic; bodyForce: a uniform force (Guo forcing), the flow axis periodic
+    // (the right drive for a periodic unit cell such as a sphere array).
+    const std::string drive = d.getChoice("drive", {"pressure", "bodyForce"}, "pressure");
+    s.solver.drive = drive == "pressure" ? Drive::Pressure : Drive::BodyForce;
+    // boundary: cli | bouzidi | halfway; how fluid-solid links are closed. cli: central linear
+    // interpolation at the exact sphere surface (Ginzburg & d'Humieres 2003), second order and,
+    // with TRT, independent of tau (the default for packings: 0.05 % and -0.2 % off Zick & Homsy
+    // at a = 10 and 12 cells); bouzidi: the linear interpolated bounce-back of Bouzidi, Firdaouss
+    // & Lallemand (2001), as accurate at tau = 1 but tau-dependent; halfway: the staircase (first
+    // order). Images have no surface, so halfway only (their default).
+    const std::string boundary =
+        d.getChoice("boundary", {"cli", "bouzidi", "halfway"}, s.image ? "halfway" : "cli");
+    if (s.image && boundary != "halfway")
+        d.fail("boundary", boundary + " needs the sphere surfaces, which a voxel image does not have; use boundary halfway.");
+    if (boundary == "halfway") s.interpolation.reset();
+    else s.interpolation = boundary == "cli" ? WallInterpolation::Central : WallInterpolation::Bouzidi;
     // collision: BGK | TRT; default TRT (viscosity-independent permeability with magic 3/16).
     const std::string collision = d.getChoice("collision", {"BGK", "TRT", "MRT"}, "TRT");
     if (collision == "MRT") d.fail("collision", "MRT is not available in this version; use TRT (recommended) or BGK.");
@@ -65,12 +107,18 @@ LbmSettings readLbmSettings(const Dictionary& d)
     s.latticeForce = d.findScalar("latticeForce", Range{0, 1e-2, true, false});
     // writeFields: bool; write velocity, pressure and solid as .vti; default true.
     s.writeFields = d.getBoolOr("writeFields", true);
-    d.warnUnused({"packing", "resolution", "flowDirection", "sides", "drive", "collision", "tau", "magic", "precision",
-                  "tolerance", "maxSteps", "checkInterval", "paperCriterion", "reynolds", "latticeForce", "writeFields"});
+    d.warnUnused({"packing", "image", "dims", "voxelSize", "boundary", "resolution", "flowDirection", "sides", "drive",
+                  "collision", "tau", "magic", "precision", "tolerance", "maxSteps", "checkInterval", "paperCriterion", "reynolds", "latticeForce", "writeFields"});
     return s;
 }
 
 namespace {
+
+std::string boundaryName(const LbmSettings& s)
+{
+    if (!s.interpolation) return "halfway";
+    return *s.interpolation == WallInterpolation::Central ? "cli" : "bouzidi";
+}
 
 /// Sauter mean diameter d32 = sum d^3 / sum d^2 [m]; 0 without spheres.
 double sauterDiameter(const Packing& packing)
@@ -83,28 +131,45 @@ double sauterDiameter(const Packing& packing)
     return s2 > 0 ? s3 / s2 : 0;
 }
 
-} // namespace
+/// Hydraulic diameter 6 V_solid / S of a voxel image in cells (S from the fluid-solid faces);
+/// d32 for spheres. nullopt without solid.
+std::optional<double> imageDiameter(const VoxelGrid& grid)
+{
+    std::size_t faces = 0, solid = 0;
+    for (int k = 0; k < grid.cells[2]; ++k)
+        for (int j = 0; j < grid.cells[1]; ++j)
+            for (int i = 0; i < grid.cells[0]; ++i) {
+                const std::uint8_t s = grid.solid[grid.index(i, j, k)];
+                solid += s;
+                if (i + 1 < grid.cells[0] && grid.solid[grid.index(i + 1, j, k)] != s) ++faces;
+                if (j + 1 < grid.cells[1] && grid.solid[grid.index(i, j + 1, k)] != s) ++faces;
+                if (k + 1 < grid.cells[2] && grid.solid[grid.index(i, j, k + 1)] != s) ++faces;
+            }
+    if (faces == 0 || solid == 0) return std::nullopt;
+    return 6.0 * static_cast<double>(solid) / static_cast<double>(faces);
+}
 
-PermeabilityResult computePermeability(const Packing& packing, const LbmSettings& settings)
+/// Solves on a voxel grid; `packing` (may be null) gives the sphere surfaces and the d32.
+PermeabilityResult solveGrid(const VoxelGrid& grid, const Packing* packing, const LbmSettings& settings)
 {
     PermeabilityResult r;
-    const VoxelGrid grid = voxelise(packing, settings.resolution);
     r.physDx = grid.spacing;
     r.cells = grid.cells;
     const Units units = Units::fromTau(grid.spacing, settings.solver.tau);
-    if (!packing.spheres.empty()) {
-        const double across = 2 * units.latticeLength(packing.minRadius());
+    if (packing && !packing->spheres.empty()) {
+        const double across = 2 * units.latticeLength(packing->minRadius());
         if (across < 3)
             warning("the smallest sphere is " + formatNumber(across, 3) + " cells across at resolution " +
                     std::to_string(settings.resolution) + "; use a resolution that gives it at least 3 (better 10) cells.");
     }
     const int flow = settings.solver.flowAxis;
+    const bool pressure = settings.solver.drive == Drive::Pressure;
     std::array<bool, 3> periodic{};
-    for (int a = 0; a < 3; ++a) periodic[a] = a == flow ? true : !settings.wallSides;
-    if (!packing.box.periodic[flow])
+    for (int a = 0; a < 3; ++a) periodic[a] = a == flow ? !pressure : !settings.wallSides;
+    if (!pressure && packing && !packing->box.periodic[flow])
         warning(std::string("the packing is not periodic along ") + char('x' + flow) +
-                "; the body-force drive joins its two end faces as if it were.");
-    const LatticeGeometry geometry = LatticeGeometry::fromVoxels(grid, periodic);
+                "; the body-force drive joins its two end faces as if it were (drive pressure does not).");
+    LatticeGeometry geometry = LatticeGeometry::fromVoxels(grid, periodic);
     r.porosity = geometry.porosity();
     if (auto why = findPercolationFailure(geometry, flow)) {
         r.percolating = false;
@@ -112,9 +177,15 @@ PermeabilityResult computePermeability(const Packing& packing, const LbmSettings
         r.permeability = 0;
         return r;
     }
+    if (packing && settings.interpolation) {
+        geometry.wallCuts = computeWallCuts(*packing, geometry, grid.spacing);
+        geometry.interpolation = *settings.interpolation;
+    }
     SolverSettings solver = settings.solver;
     const double nu = units.latticeNu;
-    double d = units.latticeLength(sauterDiameter(packing));
+    double d = 0;
+    if (packing) d = units.latticeLength(sauterDiameter(*packing));
+    else if (auto dh = imageDiameter(grid)) d = *dh;
     if (d <= 0) d = *std::min_element(grid.cells.begin(), grid.cells.end());
     if (settings.latticeForce) {
         solver.force = *settings.latticeForce;
@@ -132,6 +203,18 @@ PermeabilityResult computePermeability(const Packing& packing, const LbmSettings
     return r;
 }
 
+} // namespace
+
+PermeabilityResult computePermeability(const Packing& packing, const LbmSettings& settings)
+{
+    return solveGrid(voxelise(packing, settings.resolution), &packing, settings);
+}
+
+PermeabilityResult computePermeability(const VoxelGrid& image, const LbmSettings& settings)
+{
+    return solveGrid(image, nullptr, settings);
+}
+
 Json permeabilityJson(const PermeabilityResult& r, const LbmSettings& s)
 {
     Json j;
@@ -139,6 +222,7 @@ Json permeabilityJson(const PermeabilityResult& r, const LbmSettings& s)
     j["permeability"] = r.permeability;
     j["porosity"] = r.porosity;
     j["converged"] = r.percolating ? r.lattice.converged : true;
+    j["interrupted"] = r.lattice.interrupted;
     j["percolating"] = r.percolating;
     if (!r.note.empty()) j["note"] = r.note;
     j["wallTime"] = r.lattice.wallTime;
@@ -151,7 +235,9 @@ Json permeabilityJson(const PermeabilityResult& r, const LbmSettings& s)
     j["collision"] = toString(s.solver.collision);
     if (s.solver.collision == CollisionModel::Trt) j["magic"] = s.solver.magic;
     j["precision"] = toString(s.solver.precision);
-    j["drive"] = "bodyForce";
+    j["drive"] = toString(s.solver.drive);
+    j["boundary"] = boundaryName(s);
+    if (s.image) j["image"] = s.image->string();
     j["sides"] = s.wallSides ? "wall" : "periodic";
     j["flowDirection"] = std::string(1, char('x' + s.solver.flowAxis));
     j["tortuosity"] = r.lattice.tortuosity;
@@ -167,10 +253,8 @@ Json permeabilityJson(const PermeabilityResult& r, const LbmSettings& s)
 
 namespace {
 
-void writeFields(const std::filesystem::path& file, const Packing& packing, const LbmSettings& s,
-                 const PermeabilityResult& r)
+void writeFields(const std::filesystem::path& file, const VoxelGrid& grid, const PermeabilityResult& r)
 {
-    const VoxelGrid grid = voxelise(packing, s.resolution);
     const std::size_t cells = grid.cellCount();
     std::vector<float> velocity(3 * cells, 0.0f), pressure(cells, 0.0f);
     const double U = r.lattice.superficialVelocity != 0 ? r.lattice.superficialVelocity : 1.0;
@@ -188,30 +272,143 @@ void writeFields(const std::filesystem::path& file, const Packing& packing, cons
     writeVti(file, grid.cells, {grid.spacing, grid.spacing, grid.spacing}, {0, 0, 0}, arrays);
 }
 
+std::atomic<bool> stopFlag{false};
+
+extern "C" void onInterrupt(int)
+{
+    stopFlag.store(true);
+    std::signal(SIGINT, SIG_DFL); // a second Ctrl-C ends the process at once
+}
+
+/// Installs the SIGINT handler for the lifetime of a run and restores the previous one.
+class InterruptGuard {
+public:
+    InterruptGuard() : previous_(std::signal(SIGINT, onInterrupt)) {}
+    InterruptGuard(const InterruptGuard&) = delete;
+    InterruptGuard& operator=(const InterruptGuard&) = delete;
+    ~InterruptGuard() { std::signal(SIGINT, previous_ == SIG_ERR ? SIG_DFL : previous_); }
+
+private:
+    void (*previous_)(int);
+};
+
+/// FNV-1a over bytes, to tell a checkpoint's geometry and settings from others.
+std::uint64_t fingerprint(const std::string& bytes, std::uint64_t h = 1469598103934665603ull)
+{
+    for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
+    return h;
+}
+
+std::uint64_t runFingerprint(const VoxelGrid& grid, const LbmSettings& s)
+{
+    const std::string solid(grid.solid.begin(), grid.solid.end());
+    std::string key = std::to_string(grid.cells[0]) + " " + std::to_string(grid.cells[1]) + " " +
+                      std::to_string(grid.cells[2]) + " " + toString(s.solver.collision) + " " +
+                      formatNumber(s.solver.tau, 17) + " " + formatNumber(s.solver.magic, 17) + " " +
+                      toString(s.solver.drive) + " " + (s.wallSides ? "wall" : "periodic") + " " +
+                      boundaryName(s) + " " + std::to_string(s.solver.flowAxis) + " " +
+                      formatNumber(s.reynolds, 17) + " " + (s.latticeForce ? formatNumber(*s.latticeForce, 17) : "-");
+    return fingerprint(key, fingerprint(solid));
+}
+
+constexpr char checkpointMagic[8] = {'P', 'F', 'L', 'B', 'M', 'C', 'K', '1'};
+
+void writeCheckpoint(const std::filesystem::path& file, std::uint64_t key, const RestartState& state)
+{
+    writeFileAtomically(file, [&](std::ostream& os) {
+        const std::uint64_t count = state.state.size();
+        const std::int64_t steps = state.steps;
+        os.write(checkpointMagic, 8);
+        os.write(reinterpret_cast<const char*>(&key), 8);
+        os.write(reinterpret_cast<const char*>(&steps), 8);
+        os.write(reinterpret_cast<const char*>(&state.latticePermeability), 8);
+        os.write(reinterpret_cast<const char*>(&count), 8);
+        os.write(reinterpret_cast<const char*>(state.state.data()), static_cast<std::streamsize>(count * sizeof(double)));
+    });
+}
+
+RestartState readCheckpoint(const std::filesystem::path& file, std::uint64_t key)
+{
+    std::ifstream in(file, std::ios::binary);
+    if (!in)
+        throw IoError(file.string() + ": no checkpoint to restart from; run lbmPermeability without -restart "
+                                      "(a checkpoint is written when a run is stopped with Ctrl-C).");
+    char magic[8];
+    std::uint64_t stored = 0, count = 0;
+    std::int64_t steps = 0;
+    RestartState state;
+    in.read(magic, 8);
+    in.read(reinterpret_cast<char*>(&stored), 8);
+    in.read(reinterpret_cast<char*>(&steps), 8);
+    in.read(reinterpret_cast<char*>(&state.latticePermeability), 8);
+    in.read(reinterpret_cast<char*>(&count), 8);
+    if (!in || std::memcmp(magic, checkpointMagic, 8) != 0 || count > (std::uint64_t{1} << 36))
+        throw IoError(file.string() + ": not a lbmPermeability checkpoint (or cut short); remove it and run without -restart.");
+    if (stored != key)
+        throw InputError(file.string() + ": the checkpoint was written for another geometry or other lbmDict settings "
+                                         "(resolution, tau, collision, drive, boundary, sides, forcing); restore those "
+                                         "settings, or run without -restart.");
+    state.steps = steps;
+    state.state.resize(count);
+    in.read(reinterpret_cast<char*>(state.state.data()), static_cast<std::streamsize>(count * sizeof(double)));
+    if (!in) throw IoError(file.string() + ": checkpoint cut short; remove it and run without -restart.");
+    return state;
+}
+
 } // namespace
 
-void runLbmPermeability(const CaseOptions& options)
+void requestStop() { stopFlag.store(true); }
+
+RunOutcome runLbmPermeability(const CaseOptions& options, bool restart)
 {
     const std::filesystem::path dictPath = options.dictPath("lbmDict");
     const Dictionary dict = Dictionary::readFile(dictPath);
-    const LbmSettings settings = readLbmSettings(dict);
-    const std::filesystem::path packingPath =
-        settings.packing.is_absolute() ? settings.packing : options.caseDir / settings.packing;
-    const Packing packing = readPackingCsv(packingPath);
-    info("lbmPermeability: " + std::to_string(packing.spheres.size()) + " spheres, resolution " +
-         std::to_string(settings.resolution) + ", " + toString(settings.solver.collision) + " tau " +
-         formatNumber(settings.solver.tau) + ", " + toString(settings.solver.precision));
-    const PermeabilityResult result = computePermeability(packing, settings);
+    LbmSettings settings = readLbmSettings(dict);
+    const auto inCase = [&](const std::filesystem::path& p) { return p.is_absolute() ? p : options.caseDir / p; };
+    std::optional<Packing> packing;
+    VoxelGrid grid;
+    if (settings.image) {
+        const std::filesystem::path file = inCase(*settings.image);
+        grid = file.extension() == ".vti" ? readVtiVoxels(file) : readRawVoxels(file, settings.imageCells, settings.voxelSize);
+        info("lbmPermeability: image " + file.string() + ", " + std::to_string(grid.cells[0]) + " x " +
+             std::to_string(grid.cells[1]) + " x " + std::to_string(grid.cells[2]) + " voxels of " +
+             formatNumber(grid.spacing, 4) + " m, " + toString(settings.solver.collision) + " tau " +
+             formatNumber(settings.solver.tau) + ", " + toString(settings.solver.precision));
+    } else {
+        packing = readPackingCsv(inCase(settings.packing));
+        grid = voxelise(*packing, settings.resolution);
+        info("lbmPermeability: " + std::to_string(packing->spheres.size()) + " spheres, resolution " +
+             std::to_string(settings.resolution) + ", " + toString(settings.solver.collision) + " tau " +
+             formatNumber(settings.solver.tau) + ", " + toString(settings.solver.precision) + ", drive " +
+             toString(settings.solver.drive) + ", boundary " + boundaryName(settings));
+    }
     const std::filesystem::path out = options.caseDir / "postProcessing" / "lbmPermeability";
+    const std::filesystem::path checkpoint = out / "checkpoint.bin";
+    const std::uint64_t key = runFingerprint(grid, settings);
+    if (restart) {
+        settings.solver.restart = readCheckpoint(checkpoint, key);
+        info("restarting from " + checkpoint.string() + " at step " + std::to_string(settings.solver.restart->steps));
+    }
+    stopFlag.store(false);
+    const InterruptGuard guard;
+    settings.solver.stopRequested = [] { return stopFlag.load(); };
+    const PermeabilityResult result = solveGrid(grid, packing ? &*packing : nullptr, settings);
     if (!result.percolating) warning(result.note + "; permeability 0 is written.");
+    else if (result.lattice.interrupted)
+        warning("interrupted at step " + std::to_string(result.lattice.steps) + " (relative change " +
+                formatNumber(result.lattice.relativeChange, 3) + "); checkpoint " + checkpoint.string() +
+                " written, the result is marked not converged. Continue with lbmPermeability -restart.");
     else if (!result.lattice.converged)
         warning("not converged after " + std::to_string(result.lattice.steps) + " steps (relative change " +
                 formatNumber(result.lattice.relativeChange, 3) + "); raise maxSteps or tolerance.");
-    if (result.percolating && settings.writeFields) writeFields(out / "fields.vti", packing, settings, result);
+    if (result.lattice.interrupted) writeCheckpoint(checkpoint, key, *result.lattice.restart);
+    if (result.percolating && settings.writeFields) writeFields(out / "fields.vti", grid, result);
     writeJson(out / "permeability.json", permeabilityJson(result, settings));
+    if (result.lattice.converged) std::filesystem::remove(checkpoint);
     info("permeability " + formatNumber(result.permeability, 5) + " m^2, porosity " + formatNumber(result.porosity, 4) +
          ", Re " + formatNumber(result.reynolds, 3) + ", Mach " + formatNumber(result.lattice.mach, 3) + ", " +
          formatNumber(result.lattice.mlups, 4) + " MLUPS, " + formatNumber(result.lattice.wallTime, 3) + " s");
+    return result.lattice.interrupted ? RunOutcome::Interrupted : RunOutcome::Finished;
 }
 
 } // namespace packfoam::lbm

@@ -1,5 +1,8 @@
 // The reference kernel: plain dense D3Q19 on all cells (solid cells skipped), two lattices,
-// collide then push with halfway bounce-back (Ladd 1994) — written to be obviously correct.
+// collide then push with halfway bounce-back (Ladd 1994), linear interpolated bounce-back
+// (Bouzidi, Firdaouss & Lallemand 2001, Eq. 5), central linear interpolation (Ginzburg &
+// d'Humieres 2003) and anti-bounce-back density planes
+// (Ginzburg, Verhaeghe & d'Humieres 2008) — written to be obviously correct.
 #include "packfoam/lbm/Kernel.hpp"
 
 #include <cmath>
@@ -51,6 +54,27 @@ public:
         });
     }
 
+    std::vector<double> state() const override
+    {
+        std::vector<double> out;
+        out.reserve(19 * nodeCount());
+        const std::size_t n = g_.cellCount();
+        for (int q = 0; q < 19; ++q)
+            for (std::size_t c = 0; c < n; ++c)
+                if (!g_.solid[c]) out.push_back(f_[q * n + c]);
+        return out;
+    }
+
+    void setState(const std::vector<double>& state) override
+    {
+        checkStateSize(state, nodeCount());
+        const std::size_t n = g_.cellCount();
+        std::size_t at = 0;
+        for (int q = 0; q < 19; ++q)
+            for (std::size_t c = 0; c < n; ++c)
+                if (!g_.solid[c]) f_[q * n + c] = state[at++];
+    }
+
     std::size_t nodeCount() const override { return g_.fluidCount(); }
     double bytesPerNode() const override
     {
@@ -73,20 +97,45 @@ private:
     void step()
     {
         const std::size_t n = g_.cellCount();
+        for (std::size_t c = 0; c < n; ++c) { // collide: f_ becomes the post-collision state f*
+            if (g_.solid[c]) continue;
+            std::array<double, 19> d;
+            for (int q = 0; q < 19; ++q) d[q] = f_[q * n + c];
+            collideTrt(d, p_);
+            for (int q = 0; q < 19; ++q) f_[q * n + c] = d[q];
+        }
         for (int k = 0; k < g_.cells[2]; ++k)
             for (int j = 0; j < g_.cells[1]; ++j)
                 for (int i = 0; i < g_.cells[0]; ++i) {
                     const std::size_t c = g_.index(i, j, k);
                     if (g_.solid[c]) continue;
-                    std::array<double, 19> d;
-                    for (int q = 0; q < 19; ++q) d[q] = f_[q * n + c];
-                    collideTrt(d, p_);
-                    for (int q = 0; q < 19; ++q) {
+                    next_[c] = f_[c];
+                    for (int q = 1; q < 19; ++q) {
+                        const int o = D3Q19::opposite(q);
                         const auto m = g_.neighbour(i, j, k, D3Q19::c[q]);
-                        if (m && !g_.solid[*m])
-                            next_[q * n + *m] = d[q];                       // stream to x + c_q
-                        else
-                            next_[D3Q19::opposite(q) * n + c] = d[q];       // halfway bounce-back
+                        if (m && !g_.solid[*m]) {
+                            next_[q * n + *m] = f_[q * n + c]; // stream to x + c_q
+                            continue;
+                        }
+                        const BoundaryLink link = g_.boundaryLink(c, q);
+                        const double post = f_[q * n + c];
+                        double back = post; // halfway bounce-back
+                        if (link.kind == BoundaryLink::Kind::Pressure) {
+                            back = -post + 2 * D3Q19::w[q] * link.rhoDev; // f_o = -f*_q + 2 w_q rho_w (Stokes)
+                        } else if (link.kind == BoundaryLink::Kind::Central) {
+                            const auto up = g_.neighbour(i, j, k, D3Q19::c[o]);
+                            const double kappa = (1 - 2 * link.delta) / (1 + 2 * link.delta);
+                            back = post + kappa * (f_[q * n + *up] - f_[o * n + c]); // CLI
+                        } else if (link.kind == BoundaryLink::Kind::Bouzidi) {
+                            const double dl = link.delta;
+                            if (dl < 0.5 && link.upstreamFluid) {
+                                const auto up = g_.neighbour(i, j, k, D3Q19::c[o]);
+                                back = 2 * dl * post + (1 - 2 * dl) * f_[q * n + *up];
+                            } else if (dl >= 0.5) {
+                                back = post / (2 * dl) + (2 * dl - 1) / (2 * dl) * f_[o * n + c];
+                            }
+                        }
+                        next_[o * n + c] = back;
                     }
                 }
         f_.swap(next_);

@@ -1,6 +1,6 @@
-// Body-force-driven permeability run: Darcy's law k = nu U / F with U the superficial velocity
-// (Guo-corrected momentum over all cells), convergence on the relative change of k, stability
-// checks on every check interval.
+// Permeability run: Darcy's law k = nu U / F with U the superficial velocity (Guo-corrected
+// momentum over all cells) and F the body force or c_s^2 drho / L of the density planes;
+// convergence on the relative change of k, stability checks and stop requests at every check.
 #include "packfoam/lbm/Solver.hpp"
 
 #include "packfoam/core/Error.hpp"
@@ -8,8 +8,10 @@
 #include "packfoam/lbm/Kernel.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <memory>
 #include <sstream>
 
@@ -17,6 +19,7 @@ namespace packfoam::lbm {
 
 std::string toString(CollisionModel model) { return model == CollisionModel::Bgk ? "BGK" : "TRT"; }
 std::string toString(Precision precision) { return precision == Precision::Float ? "float" : "double"; }
+std::string toString(Drive drive) { return drive == Drive::Pressure ? "pressure" : "bodyForce"; }
 
 void checkSolverSettings(const SolverSettings& s)
 {
@@ -44,18 +47,28 @@ std::unique_ptr<Kernel> makeKernel(const LatticeGeometry& g, const std::unique_p
 
 } // namespace
 
-LatticeSolution solveLatticePermeability(const LatticeGeometry& geometry, const SolverSettings& s)
+LatticeSolution solveLatticePermeability(const LatticeGeometry& input, const SolverSettings& s)
 {
     checkSolverSettings(s);
-    if (!geometry.periodic[s.flowAxis])
-        throw InputError("the body-force drive needs a periodic flow axis " + std::string(1, char('x' + s.flowAxis)) + ".");
+    const bool pressure = s.drive == Drive::Pressure;
+    if (!pressure && !input.periodic[s.flowAxis])
+        throw InputError("the body-force drive needs a periodic flow axis " + std::string(1, char('x' + s.flowAxis)) +
+                         "; use drive pressure for an open inlet and outlet.");
+    LatticeGeometry geometry = input;
+    const double length = geometry.cells[s.flowAxis];
+    if (pressure) {
+        // Density planes on the faces at 0 and L: c_s^2 drho / L = force, split evenly about rho = 1.
+        const double drho = s.force * length / D3Q19::cs2;
+        geometry.periodic[s.flowAxis] = false;
+        geometry.pressurePlanes = PressurePlanes{s.flowAxis, 0.5 * drho, -0.5 * drho};
+    }
     using Clock = std::chrono::steady_clock;
     const auto start = Clock::now();
 
     CollisionParameters<double> p;
     p.omegaPlus = 1.0 / s.tau;
     p.omegaMinus = s.collision == CollisionModel::Trt ? trtOmegaMinus(s.tau, s.magic) : p.omegaPlus;
-    p.force[s.flowAxis] = s.force;
+    if (!pressure) p.force[s.flowAxis] = s.force;
     const double nu = (s.tau - 0.5) / 3.0;
 
     std::unique_ptr<SparseLattice> lattice;
@@ -71,6 +84,12 @@ LatticeSolution solveLatticePermeability(const LatticeGeometry& geometry, const 
     const long interval = s.paperCriterion ? 50 : s.checkInterval + s.checkInterval % 2;
 
     double kPrev = std::nan(""), sumPrev = std::nan(""), previousChange = std::nan("");
+    if (s.restart) {
+        kernel->setState(s.restart->state);
+        out.steps = s.restart->steps;
+        kPrev = s.restart->latticePermeability;
+    }
+    const long firstStep = out.steps;
     double stepSeconds = 0;
     auto lastReport = start;
     while (out.steps < s.maxSteps) {
@@ -102,7 +121,7 @@ LatticeSolution solveLatticePermeability(const LatticeGeometry& geometry, const 
         const auto now = Clock::now();
         if (s.progress && (converged || std::chrono::duration<double>(now - lastReport).count() > 2.0)) {
             lastReport = now;
-            const double mlups = static_cast<double>(out.fluidNodes) * out.steps / stepSeconds * 1e-6;
+            const double mlups = static_cast<double>(out.fluidNodes) * (out.steps - firstStep) / stepSeconds * 1e-6;
             std::ostringstream line;
             line << "step " << out.steps << ", k = " << formatNumber(out.latticePermeability, 6)
                  << " cells^2, relative change " << formatNumber(out.relativeChange, 3) << ", "
@@ -114,7 +133,7 @@ LatticeSolution solveLatticePermeability(const LatticeGeometry& geometry, const 
                 stepsLeft = std::min(stepsLeft, std::ceil(std::log(s.tolerance / out.relativeChange) / std::log(ratio)) *
                                                     static_cast<double>(interval));
             if (converged) stepsLeft = 0;
-            line << ", about " << formatNumber(stepsLeft * stepSeconds / out.steps, 3) << " s left";
+            line << ", about " << formatNumber(stepsLeft * stepSeconds / (out.steps - firstStep), 3) << " s left";
             info(line.str());
         }
         previousChange = changeNow;
@@ -122,9 +141,14 @@ LatticeSolution solveLatticePermeability(const LatticeGeometry& geometry, const 
             out.converged = true;
             break;
         }
+        if (s.stopRequested && s.stopRequested()) {
+            out.interrupted = true;
+            out.restart = RestartState{kernel->state(), out.steps, out.latticePermeability};
+            break;
+        }
     }
     out.wallTime = std::chrono::duration<double>(Clock::now() - start).count();
-    out.mlups = stepSeconds > 0 ? static_cast<double>(out.fluidNodes) * out.steps / stepSeconds * 1e-6 : 0;
+    out.mlups = stepSeconds > 0 ? static_cast<double>(out.fluidNodes) * (out.steps - firstStep) / stepSeconds * 1e-6 : 0;
     if (s.keepFields) kernel->fields(out.velocity, out.density);
     return out;
 }

@@ -33,6 +33,7 @@ namespace {
 struct ImagedSpheres {
     std::vector<Sphere> spheres;
     std::vector<std::array<int, 3>> shift; ///< of each entry, in box lengths; 0 for originals
+    std::vector<int> origin;               ///< index of the original sphere
 };
 
 ImagedSpheres withImages(const Packing& packing)
@@ -47,7 +48,8 @@ ImagedSpheres withImages(const Packing& packing)
         margin[a] = box.periodic[a] ? std::min(box.length[a], std::max(6 * rMax, 3 * spacing)) : 0.0;
     ImagedSpheres out;
     out.spheres.reserve(packing.spheres.size() * 2);
-    for (const Sphere& s0 : packing.spheres) {
+    for (std::size_t i = 0; i < packing.spheres.size(); ++i) {
+        const Sphere& s0 = packing.spheres[i];
         const Vec3 c = box.wrap(s0.centre);
         for (int sx = -1; sx <= 1; ++sx)
             for (int sy = -1; sy <= 1; ++sy)
@@ -64,6 +66,7 @@ ImagedSpheres withImages(const Packing& packing)
                     if (!keep) continue;
                     out.spheres.push_back({p, s0.radius});
                     out.shift.push_back(s);
+                    out.origin.push_back(static_cast<int>(i));
                 }
     }
     return out;
@@ -125,13 +128,15 @@ private:
     std::unordered_map<Key, std::vector<int>, KeyHash> buckets_;
 };
 
+std::size_t at(int i) { return static_cast<std::size_t>(i); }
+
 } // namespace
 
 PoreNetwork buildPoreNetwork(const Packing& packing, const NetworkOptions& options)
 {
-    if (packing.spheres.size() < 4)
-        throw InputError("poreNetwork: the packing has " + std::to_string(packing.spheres.size()) +
-                         " spheres; a pore network needs at least 4 spheres not in one plane.");
+    if (packing.spheres.empty())
+        throw InputError("poreNetwork: the packing has no spheres; a pore network needs at least 4 spheres (with "
+                         "their periodic images) not in one plane.");
     const Box& box = packing.box;
     PoreNetwork net;
     net.box = box;
@@ -142,6 +147,9 @@ PoreNetwork buildPoreNetwork(const Packing& packing, const NetworkOptions& optio
     net.porosity = 1.0 - packing.volumeFraction();
 
     const ImagedSpheres all = withImages(packing);
+    if (all.spheres.size() < 4)
+        throw InputError("poreNetwork: the packing has " + std::to_string(all.spheres.size()) +
+                         " spheres with their periodic images; a pore network needs at least 4 not in one plane.");
     const TetraMesh mesh = regularTriangulation(all.spheres);
     const std::size_t nCells = mesh.cells.size();
 
@@ -165,67 +173,76 @@ PoreNetwork buildPoreNetwork(const Packing& packing, const NetworkOptions& optio
             if (!box.periodic[a] && (p[a] < 0 || p[a] > box.length[a])) return false;
         return true;
     };
-    auto primary = [&](const Vec3& p) {
+    const double tol = 1e-6 * net.meanSphereRadius;
+    auto nearBox = [&](const Vec3& p) {
         for (int a = 0; a < 3; ++a)
-            if (box.periodic[a] && (p[a] < 0 || p[a] >= box.length[a])) return false;
+            if (box.periodic[a] && (p[a] < -tol || p[a] >= box.length[a] + tol)) return false;
         return insideOnWalled(p);
     };
 
-    // Pores: tetrahedra of the box whose tangent spheres coincide are one pore (five or more
-    // spheres on one tangent sphere, as in the cubic arrays).
-    const double tol = 1e-6 * net.meanSphereRadius;
+    // Pores: tangent spheres centred in the box, those that coincide (within tol, minimum image)
+    // merged into one: five or more spheres on one tangent sphere, as in the cubic arrays, or
+    // one pore seen on two periodic faces.
     PointIndex index(box, tol);
-    std::vector<int> cellPore(nCells, -1);
     for (std::size_t c = 0; c < nCells; ++c) {
-        if (!primary(body[c].centre)) continue;
+        if (!nearBox(body[c].centre)) continue;
         const Vec3 w = box.wrap(body[c].centre);
-        int id = index.find(w, net.pores);
+        const int id = index.find(w, net.pores);
         if (id < 0) {
-            id = static_cast<int>(net.pores.size());
-            net.pores.push_back({w, body[c].radius, 1});
-            index.insert(w, id);
+            index.insert(w, static_cast<int>(net.pores.size()));
+            net.pores.push_back({w, body[c].radius, 0});
         } else {
-            Pore& p = net.pores[static_cast<std::size_t>(id)];
+            Pore& p = net.pores[at(id)];
             p.radius = std::max(p.radius, body[c].radius);
-            ++p.tetrahedra;
         }
-        cellPore[c] = id;
-        ++net.tetrahedra;
     }
     if (net.pores.empty())
         throw InputError("poreNetwork: no pore body lies inside the box; the packing needs at least 4 spheres "
                          "whose gaps lie in the box.");
+    // Every tetrahedron belongs to an image of a pore: pore id and image shift. The pore itself is
+    // the set of tetrahedra at shift 0 around its stored centre, one consistent region even where
+    // a degenerate lattice is split into tetrahedra differently from one image to the next.
+    std::vector<int> cellPore(nCells, -1);
+    std::vector<std::array<int, 3>> cellShift(nCells, {0, 0, 0});
+    for (std::size_t c = 0; c < nCells; ++c) {
+        if (!insideOnWalled(body[c].centre)) continue;
+        const int id = index.find(box.wrap(body[c].centre), net.pores);
+        if (id < 0) continue;
+        cellPore[c] = id;
+        for (int ax = 0; ax < 3; ++ax)
+            if (box.periodic[ax])
+                cellShift[c][at(ax)] =
+                    static_cast<int>(std::lround((body[c].centre[ax] - net.pores[at(id)].centre[ax]) / box.length[ax]));
+        if (cellShift[c] == std::array<int, 3>{0, 0, 0}) {
+            ++net.pores[at(id)].tetrahedra;
+            ++net.tetrahedra;
+        }
+    }
 
     // Throats: every facet between two pores, seen from one side only (pores[0] < pores[1], or
     // a positive shift to a pore's own image); facets between the same two pores add up.
     std::map<std::tuple<int, int, int, int, int>, std::size_t> throatOf;
     for (std::size_t c = 0; c < nCells; ++c) {
         const int a = cellPore[c];
-        if (a < 0) continue;
+        if (a < 0 || cellShift[c] != std::array<int, 3>{0, 0, 0}) continue;
         for (int i = 0; i < 4; ++i) {
             const int n = mesh.neighbours[c][i];
             if (n < 0) continue; // the convex hull of a walled axis
-            const Tangent& nb = body[static_cast<std::size_t>(n)];
-            int b = cellPore[static_cast<std::size_t>(n)];
+            const int b = cellPore[at(n)];
+            const std::array<int, 3> shift = cellShift[at(n)];
             if (b < 0) {
+                const Tangent& nb = body[at(n)];
                 if (!insideOnWalled(nb.centre)) continue; // beyond a wall: not part of the network
-                b = index.find(box.wrap(nb.centre), net.pores);
-                if (b < 0)
-                    throw NumericalError("poreNetwork: a pore at (" + formatNumber(nb.centre.x) + ", " +
-                                         formatNumber(nb.centre.y) + ", " + formatNumber(nb.centre.z) +
-                                         ") next to the box has no periodic original; the layer of image "
-                                         "spheres is too thin for this packing.");
+                throw NumericalError("poreNetwork: a pore at (" + formatNumber(nb.centre.x) + ", " +
+                                     formatNumber(nb.centre.y) + ", " + formatNumber(nb.centre.z) +
+                                     ") next to the box has no periodic original; the layer of image "
+                                     "spheres is too thin for this packing.");
             }
-            std::array<int, 3> shift{0, 0, 0};
-            for (int ax = 0; ax < 3; ++ax)
-                if (box.periodic[ax])
-                    shift[ax] = static_cast<int>(
-                        std::lround((nb.centre[ax] - net.pores[static_cast<std::size_t>(b)].centre[ax]) / box.length[ax]));
             if (a == b && shift == std::array<int, 3>{0, 0, 0}) continue; // inside one merged pore
             if (a > b || (a == b && shift < std::array<int, 3>{0, 0, 0})) continue; // the other side's
             std::array<Sphere, 3> f;
             for (int j = 0, k = 0; j < 4; ++j)
-                if (j != i) f[k++] = all.spheres[static_cast<std::size_t>(mesh.cells[c][j])];
+                if (j != i) f[static_cast<std::size_t>(k++)] = all.spheres[at(mesh.cells[c][j])];
             const auto circle = tangentCircle(f);
             const FacetOpening open = facetOpening(f);
             const auto key = std::make_tuple(a, b, shift[0], shift[1], shift[2]);

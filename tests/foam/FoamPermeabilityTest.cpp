@@ -144,3 +144,99 @@ TEST(GridConvergence, RecoversOrderAndLimitOfASecondOrderSequence)
     EXPECT_NEAR(g.gciFine, 1.25 * (f(h1) - 1) / f(h1), 1e-6);
     EXPECT_THROW(gridConvergence(1.0, 1.1, 1.05, h1, h2, h3), NumericalError);
 }
+
+TEST(FoamPermeability, ACaseNeverMeshedSaysToRunPoreMeshFirst)
+{
+    auto message = [](const fs::path& dir) {
+        try {
+            computeFoamPermeability(dir, 1.0);
+        } catch (const IoError& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    const fs::path dir = freshDir("perm-never-meshed");
+    EXPECT_NE(message(dir).find("run poreMesh -case"), std::string::npos) << message(dir);
+    EXPECT_NE(message(dir / "missing").find("poreMesh -case"), std::string::npos) << message(dir / "missing");
+    // Set up by poreMesh but never meshed: still poreMesh -run first, not a missing .dat file.
+    Json c;
+    c["drive"] = "pressure";
+    writeJson(dir / "postProcessing" / "poreMesh" / "case.json", c);
+    EXPECT_NE(message(dir).find("poreMesh -case " + dir.string() + " -run"), std::string::npos) << message(dir);
+    fs::remove_all(dir);
+}
+
+TEST(FunctionObjectSeries, RemainingChangeExtrapolatesAGeometricApproach)
+{
+    // Q = 1 - 0.005 exp(-n / 2000): the change over 100 iterations is below 1e-4, yet Q is
+    // still 0.18 % from its limit; the extrapolation must see that (exact for a geometric tail).
+    TimeSeries s;
+    for (int n = 1; n <= 2000; ++n) {
+        s.time.push_back(n);
+        s.value.push_back(1 - 0.005 * std::exp(-n / 2000.0));
+    }
+    const double trueRemaining = (1 - s.last()) / s.last();
+    EXPECT_LT(relativeChange(s, 100), 1e-4);
+    EXPECT_NEAR(remainingChange(s, 100), trueRemaining, 1e-6 * trueRemaining);
+    EXPECT_GT(remainingChange(s, 100), 1e-3);
+    // Oscillating changes give no estimate.
+    TimeSeries o;
+    for (int n = 1; n <= 400; ++n) {
+        o.time.push_back(n);
+        o.value.push_back(1 + 1e-3 * ((n / 100) % 2 == 0 ? 1 : -1));
+    }
+    EXPECT_TRUE(std::isinf(remainingChange(o, 100)));
+}
+
+TEST(FoamPermeability, ASlowDriftIsNotConvergedEvenWhenEachWindowChangesLittle)
+{
+    const fs::path dir = fakeCase("perm-drift", 10, "pressure");
+    std::ostringstream o;
+    o << "# Time\tsum(phi)\n";
+    o.precision(15);
+    for (int n = 1; n <= 2000; ++n) o << n << '\t' << 0.02 * (1 - 0.005 * std::exp(-n / 2000.0)) << '\n';
+    writeTextFile(dir / "postProcessing" / "flowRate" / "0" / "surfaceFieldValue.dat", o.str());
+    const Json j = computeFoamPermeability(dir, 1.0);
+    EXPECT_LT(j["flowRateRelativeChange"].get<double>(), 1e-4);
+    EXPECT_GT(j["flowRateRemainingChange"].get<double>(), 1e-3);
+    EXPECT_FALSE(j["converged"].get<bool>());
+    fs::remove_all(dir);
+}
+
+TEST(FoamPermeability, AStalledPResidualDoesNotOverruleASteadyFlowRate)
+{
+    const fs::path dir = fakeCase("perm-p-stalled", 2000, "pressure");
+    std::ostringstream r;
+    r << "# Time\tp_solver\tp_initial\n";
+    for (int n = 1; n <= 2000; ++n) r << n << "\tGAMG\t5e-3\n";
+    writeTextFile(dir / "postProcessing" / "residuals" / "0" / "solverInfo.dat", r.str());
+    const Json j = computeFoamPermeability(dir, 1.0);
+    EXPECT_TRUE(j["converged"].get<bool>());
+    EXPECT_NEAR(j["pResidual"].get<double>(), 5e-3, 1e-12);
+    fs::remove_all(dir);
+}
+
+TEST(FoamPermeability, WithBuffersKIsThePackingsFromThePlanePressures)
+{
+    const fs::path dir = fakeCase("perm-buffer", 2000, "pressure");
+    Json c = readJson(dir / "postProcessing" / "poreMesh" / "case.json");
+    c["packingPlanes"] = {0.3, 1.1};
+    c["packingPorosity"] = 0.4;
+    writeJson(dir / "postProcessing" / "poreMesh" / "case.json", c);
+    std::ostringstream a, b;
+    a << "# Time\tareaAverage(p)\n";
+    b << "# Time\tareaAverage(p)\n";
+    for (int n = 1; n <= 2000; ++n) {
+        a << n << "\t3.5\n";
+        b << n << "\t1.5\n";
+    }
+    writeTextFile(dir / "postProcessing" / "packingInletPressure" / "0" / "surfaceFieldValue.dat", a.str());
+    writeTextFile(dir / "postProcessing" / "packingOutletPressure" / "0" / "surfaceFieldValue.dat", b.str());
+    const Json j = computeFoamPermeability(dir, 1.0);
+    const double packing = 3 * 0.02 * 0.8 / (0.5 * 2.0) * 1e-6; // nu Q (z2 - z1) / (A dp_planes)
+    const double whole = 3 * 0.02 * 1.5 / (0.5 * 3.0) * 1e-6;
+    EXPECT_NEAR(j["permeability"].get<double>(), packing, 1e-9 * packing);
+    EXPECT_NEAR(j["permeabilityWholeDomain"].get<double>(), whole, 1e-9 * whole);
+    EXPECT_DOUBLE_EQ(j["porosity"].get<double>(), 0.4);
+    fs::remove_all(dir);
+}

@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <numbers>
 #include <regex>
 
@@ -202,4 +203,77 @@ TEST(CheckMeshLog, TheLastTimeCounts)
     EXPECT_EQ(c.regions, 2);
     EXPECT_EQ(c.failedChecks, 1);
     EXPECT_FALSE(c.ok);
+}
+
+TEST(PoreMeshCase, BuffersAddPressurePlanesJustInsideThePacking)
+{
+    const fs::path dir = freshDir("poremesh-buffer");
+    const auto s = readPoreMeshSettings(dict("background 10; buffer 0.5;"));
+    const Json c = writePoreMeshCase(dir, simpleCubic(0.125, false), s, defaultTemplateDir());
+    const std::string planes = readTextFile(dir / "system" / "packingFaces");
+    EXPECT_NE(planes.find("cuttingPlane"), std::string::npos);
+    EXPECT_NE(planes.find("packingInletPressure"), std::string::npos);
+    const double z1 = c["packingPlanes"][0].get<double>(), z2 = c["packingPlanes"][1].get<double>();
+    EXPECT_GT(z1, 0);
+    EXPECT_LT(z1, 0.1) << "within one background cell of the packing's inlet face";
+    EXPECT_LT(z2, 1);
+    EXPECT_GT(z2, 0.9);
+    EXPECT_NEAR(c["packingLength"].get<double>(), 1.0, 1e-12);
+    EXPECT_NE(readTextFile(dir / "system" / "controlDict").find("#includeIfPresent \"packingFaces\""), std::string::npos);
+    // Without buffers the planes go (a rewritten case must not keep stale ones).
+    writePoreMeshCase(dir, simpleCubic(0.125, false), readPoreMeshSettings(dict("background 10;")), defaultTemplateDir());
+    EXPECT_FALSE(fs::exists(dir / "system" / "packingFaces"));
+    fs::remove_all(dir);
+}
+
+TEST(PoreMeshCase, CyclicSidesPairPatchesAndAddPeriodicImages)
+{
+    const fs::path dir = freshDir("poremesh-cyclic");
+    Packing p = simpleCubic(0.216, true);
+    p.spheres[0].centre = {0.05e-3, 0.5e-3, 0.5e-3}; // crosses the x faces: needs an image at x + L
+    const auto s = readPoreMeshSettings(dict("sides cyclic; background 12; sphereRefinement 2;"));
+    const Json c = writePoreMeshCase(dir, p, s, defaultTemplateDir());
+    const std::string block = readTextFile(dir / "system" / "blockMeshDict");
+    for (const char* patch : {"sidexLow", "sidexHigh", "sideyLow", "sideyHigh"})
+        EXPECT_NE(block.find(patch), std::string::npos) << patch;
+    EXPECT_NE(block.find("neighbourPatch sidexHigh"), std::string::npos);
+    EXPECT_EQ(block.find("type symmetry"), std::string::npos);
+    // An icosphere of level 2 has 20 * 4^2 triangles; the sphere and its x image give twice that.
+    EXPECT_EQ(c["triangles"].get<std::size_t>(), 2u * 20 * 16);
+    // The voxel analysis wraps: one connected pore.
+    EXPECT_EQ(c["poreSpace"]["components"].get<int>(), 1);
+    fs::remove_all(dir);
+}
+
+TEST(PoreMeshCase, ContactTreatmentWarnsThatItChangesTheModel)
+{
+    const fs::path dir = freshDir("poremesh-contacts");
+    testing::internal::CaptureStderr();
+    const Json c = writePoreMeshCase(dir, simpleCubic(0.216, false), readPoreMeshSettings(dict("background 8; contacts grow 1.02;")),
+                                     defaultTemplateDir());
+    const std::string err = testing::internal::GetCapturedStderr();
+    EXPECT_NE(err.find("model change"), std::string::npos) << err;
+    EXPECT_LT(c["packingPorosity"].get<double>(), 1 - 0.216) << "grown spheres hold more solid";
+    EXPECT_NEAR(1 - c["packingPorosity"].get<double>(), 0.216 * std::pow(1.02, 3), 1e-9);
+    testing::internal::CaptureStderr();
+    writePoreMeshCase(dir, simpleCubic(0.216, false), readPoreMeshSettings(dict("background 8;")), defaultTemplateDir());
+    EXPECT_EQ(testing::internal::GetCapturedStderr().find("model change"), std::string::npos) << "raw must not warn";
+    fs::remove_all(dir);
+}
+
+TEST(PoreMeshCase, MeshingOrExportingACaseNotWrittenByPoreMeshSaysSo)
+{
+    const fs::path dir = freshDir("poremesh-unwritten");
+    auto message = [](const std::function<void()>& f) {
+        try {
+            f();
+        } catch (const Error& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    EXPECT_NE(message([&] { runPoreMeshing(dir, 1); }).find("run poreMesh -case"), std::string::npos);
+    EXPECT_NE(message([&] { exportMesh(dir, "fluent"); }).find("poreMesh -run"), std::string::npos);
+    EXPECT_NE(message([&] { exportMesh(dir, "gmsh"); }).find("fluent, star, vtk or ensight"), std::string::npos);
+    fs::remove_all(dir);
 }

@@ -73,7 +73,12 @@ TEST(Densify, TargetAboveJammingIsANumericalErrorStatingTheFraction)
         FAIL() << "expected NumericalError";
     } catch (const NumericalError& e) {
         const std::string what = e.what();
-        EXPECT_NE(what.find("jammed at a volume fraction of 0.6"), std::string::npos) << what;
+        const std::string key = "jammed at a volume fraction of ";
+        const std::size_t at = what.find(key);
+        ASSERT_NE(at, std::string::npos) << what;
+        const double reached = std::stod(what.substr(at + key.size()));
+        EXPECT_GT(reached, 0.60) << what;
+        EXPECT_LT(reached, 0.70) << what;
     }
 }
 
@@ -86,24 +91,33 @@ TEST(Densify, RejectsBadInput)
     EXPECT_THROW(densifyToFraction(box, [](Rng&) { return -1.0; }, 0.3, DensifyCoeffs{}, rng), InputError);
 }
 
-TEST(Densify, JammingModeIsDenseAndOverlapFree)
+DensifyCoeffs quickJamming()
 {
-    {
-        const Box box{{3e-3, 3e-3, 3e-3}, {false, false, false}};
-        Rng rng(5);
-        const DensifyResult r = densifyToJamming(box, uniformLaw, DensifyCoeffs{}, rng);
-        expectValid(box, r);
-        EXPECT_TRUE(r.jammed);
-        EXPECT_GE(r.volumeFraction, 0.60);
-    }
-    {
-        const Box box{{2.5e-3, 2.5e-3, 2.5e-3}, {true, true, true}};
-        Rng rng(6);
-        const DensifyResult r = densifyToJamming(box, equal, DensifyCoeffs{}, rng);
-        expectValid(box, r);
-        EXPECT_GE(r.volumeFraction, 0.635); // about 0.64 for this protocol and size
-        EXPECT_LT(r.volumeFraction, 0.70);
-    }
+    DensifyCoeffs c;
+    c.jammingWindow = 500; // a shorter wait before a try is called jammed
+    return c;
+}
+
+TEST(Densify, JammingModeUniformRadiiWalledBox)
+{
+    const Box box{{3e-3, 3e-3, 3e-3}, {false, false, false}};
+    Rng rng(5);
+    const DensifyResult r = densifyToJamming(box, uniformLaw, quickJamming(), rng);
+    expectValid(box, r);
+    EXPECT_TRUE(r.jammed);
+    EXPECT_GE(r.volumeFraction, 0.60);
+    EXPECT_LT(r.volumeFraction, 0.70);
+}
+
+TEST(Densify, JammingModeEqualSpheresPeriodicBox)
+{
+    const Box box{{2.5e-3, 2.5e-3, 2.5e-3}, {true, true, true}};
+    Rng rng(6);
+    const DensifyResult r = densifyToJamming(box, equal, quickJamming(), rng);
+    expectValid(box, r);
+    EXPECT_TRUE(r.jammed);
+    EXPECT_GE(r.volumeFraction, 0.635); // about 0.64 for this protocol and size
+    EXPECT_LT(r.volumeFraction, 0.70);
 }
 
 } // namespace

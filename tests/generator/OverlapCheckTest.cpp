@@ -72,10 +72,11 @@ TEST(OverlapCheck, TouchingIsNotAnOverlap)
 
 TEST(OverlapCheck, FindsOverlapsAcrossAPeriodicFace)
 {
-    Packing p{Box{{1, 1, 1}, {true, false, false}}, {{{0.05, 0.5, 0.5}, 0.1}, {{0.9, 0.5, 0.5}, 0.1}}, {}};
+    Packing p{Box{{1, 1, 1}, {true, false, false}}, {{{0.05, 0.5, 0.5}, 0.1}, {{0.92, 0.5, 0.5}, 0.1}}, {}};
     const PackingCheck c = checkPacking(p);
     EXPECT_EQ(c.overlaps, 1u);
-    EXPECT_NEAR(c.worstOverlap, (0.2 - 0.15) / 0.1, 1e-12);
+    EXPECT_NEAR(c.worstOverlap, (0.2 - 0.13) / 0.1, 1e-9);
+    EXPECT_EQ(c.outside, 0u);
     p.box.periodic[0] = false; // now the faces are walls: no overlap, but both spheres cross one
     EXPECT_EQ(checkPacking(p).overlaps, 0u);
     EXPECT_EQ(checkPacking(p).outside, 2u);

@@ -37,11 +37,13 @@ double solidVolume(const std::vector<Sphere>& s)
     return v;
 }
 
-/// Normal density along x (mean 3 mm, sd 0.5 mm), uniform in y and z; truncation ignored.
+/// Normal density along x (mean 3 mm, sd 0.5 mm), uniform in y and z [1/m^3]; the mass
+/// outside [0, L] (0.1 %) is ignored.
 double normalPdf(const Vec3& p)
 {
     const double m = 3e-3, sd = 0.5e-3;
-    return std::exp(-0.5 * std::pow((p.x - m) / sd, 2)) / (sd * std::sqrt(2 * std::numbers::pi));
+    return std::exp(-0.5 * std::pow((p.x - m) / sd, 2)) /
+           (sd * std::sqrt(2 * std::numbers::pi) * box.length.y * box.length.z);
 }
 double exponentialPdf(const Vec3& p) { return std::exp(-p.x / 1.5e-3); }
 

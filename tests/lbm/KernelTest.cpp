@@ -1,7 +1,10 @@
 // Cross-check of lbm/src/AaKernel.cpp against lbm/src/ReferenceKernel.cpp: the fast sparse
 // AA-pattern kernel must reproduce the dense reference step for step, for every collision
-// operator, mixed periodic/walled axes, solids and precision.
+// operator, mixed periodic/walled axes, solids, precision, interpolated (Bouzidi) walls at random
+// cut fractions and density planes; and the checkpoint state round trip.
 #include "packfoam/lbm/Kernel.hpp"
+
+#include "packfoam/core/Error.hpp"
 
 #include <gtest/gtest.h>
 
@@ -12,12 +15,29 @@ using namespace packfoam::lbm;
 
 namespace {
 
-LatticeGeometry randomGeometry()
+LatticeGeometry randomGeometry(bool cuts = false, bool pressure = false,
+                               WallInterpolation interpolation = WallInterpolation::Central)
 {
     auto g = LatticeGeometry::empty({9, 7, 8}, {true, false, true});
     std::mt19937 rng(7);
     std::bernoulli_distribution solid(0.25);
     for (auto& s : g.solid) s = solid(rng) ? 1 : 0;
+    g.interpolation = interpolation;
+    if (cuts) { // every fluid-solid link cut at a random place: both sides of delta = 1/2
+        std::uniform_real_distribution<double> delta(0.01, 1.0);
+        for (std::size_t c = 0; c < g.cellCount(); ++c) {
+            if (g.solid[c]) continue;
+            const auto p = g.coordinates(c);
+            for (int q = 1; q < 19; ++q) {
+                const auto m = g.neighbour(p[0], p[1], p[2], D3Q19::c[q]);
+                if (m && g.solid[*m]) g.wallCuts.push_back({c, q, delta(rng)});
+            }
+        }
+    }
+    if (pressure) {
+        g.periodic[2] = false;
+        g.pressurePlanes = PressurePlanes{2, 2e-4, -1e-4};
+    }
     return g;
 }
 
@@ -26,6 +46,9 @@ struct KernelCase {
     bool trt;
     double tau;
     bool singlePrecision;
+    bool cuts = false;
+    bool pressure = false;
+    WallInterpolation interpolation = WallInterpolation::Central;
 };
 
 class KernelTest : public ::testing::TestWithParam<KernelCase> {};
@@ -35,7 +58,7 @@ class KernelTest : public ::testing::TestWithParam<KernelCase> {};
 TEST_P(KernelTest, AaMatchesReference)
 {
     const KernelCase c = GetParam();
-    const auto g = randomGeometry();
+    const auto g = randomGeometry(c.cuts, c.pressure, c.interpolation);
     CollisionParameters<double> p;
     p.omegaPlus = 1 / c.tau;
     p.omegaMinus = c.trt ? trtOmegaMinus(c.tau, 3.0 / 16) : p.omegaPlus;
@@ -69,7 +92,17 @@ INSTANTIATE_TEST_SUITE_P(Kernels, KernelTest,
                          ::testing::Values(KernelCase{"TRT_double", true, 0.8, false},
                                            KernelCase{"BGK_double", false, 1.3, false},
                                            KernelCase{"TRT_float", true, 1.0, true},
-                                           KernelCase{"BGK_float", false, 0.6, true}),
+                                           KernelCase{"BGK_float", false, 0.6, true},
+                                           KernelCase{"TRT_double_cli", true, 0.9, false, true, false},
+                                           KernelCase{"TRT_float_cli", true, 1.2, true, true, false},
+                                           KernelCase{"TRT_double_bouzidi", true, 0.9, false, true, false,
+                                                      WallInterpolation::Bouzidi},
+                                           KernelCase{"TRT_float_bouzidi", true, 1.2, true, true, false,
+                                                      WallInterpolation::Bouzidi},
+                                           KernelCase{"TRT_double_pressure", true, 1.0, false, false, true},
+                                           KernelCase{"BGK_double_cli_pressure", false, 0.8, false, true, true},
+                                           KernelCase{"TRT_double_bouzidi_pressure", true, 1.4, false, true, true,
+                                                      WallInterpolation::Bouzidi}),
                          [](const auto& param) { return std::string(param.param.name); });
 
 TEST(AaKernel, ConservesMassWithBounceBack)
@@ -95,4 +128,32 @@ TEST(AaKernel, ReportsMemoryPerNode)
     // At least 19 populations and 18 slots per node.
     EXPECT_GE(makeAaKernel<double>(lattice, p)->bytesPerNode(), 19 * 8 + 18 * 4);
     EXPECT_GE(makeAaKernel<float>(lattice, p)->bytesPerNode(), 19 * 4 + 18 * 4);
+}
+
+TEST(AaKernel, StateRoundTripContinuesTheRun)
+{
+    // A run stopped, saved and restored into a fresh kernel continues exactly as one that never stopped.
+    const auto g = randomGeometry(true, true);
+    CollisionParameters<double> p;
+    p.omegaPlus = 1;
+    p.omegaMinus = trtOmegaMinus(1, 3.0 / 16);
+    const SparseLattice lattice(g);
+    auto straight = makeAaKernel<double>(lattice, p);
+    auto first = makeAaKernel<double>(lattice, p);
+    straight->advance(40);
+    first->advance(20);
+    const std::vector<double> saved = first->state();
+    auto second = makeAaKernel<double>(lattice, p);
+    second->setState(saved);
+    second->advance(20);
+    const std::vector<double> a = straight->state(), b = second->state();
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a[i], b[i]) << i;
+    // The reference kernel orders its state the same way.
+    auto reference = makeReferenceKernel(g, p);
+    reference->setState(saved);
+    reference->advance(20);
+    const std::vector<double> r = reference->state();
+    for (std::size_t i = 0; i < a.size(); ++i) ASSERT_NEAR(r[i], a[i], 1e-13);
+    EXPECT_THROW(second->setState(std::vector<double>(5)), packfoam::InputError);
 }

@@ -1,11 +1,13 @@
 // Tests of lbm/src/Lattice.cpp: fluid-node numbering, the AA slots (a bijection with halfway
-// bounce-back at solids and walls) and the percolation check.
+// bounce-back at solids and walls), the exact wall cuts of spheres, the boundary-link rules and
+// the percolation check.
 #include "packfoam/lbm/Lattice.hpp"
 
 #include "packfoam/lbm/D3Q19.hpp"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <set>
 
 using namespace packfoam::lbm;
@@ -111,4 +113,79 @@ TEST(Percolation, AllSolid)
     auto g = LatticeGeometry::empty({3, 3, 3}, {true, true, true});
     for (auto& s : g.solid) s = 1;
     EXPECT_TRUE(findPercolationFailure(g, 2).has_value());
+}
+
+TEST(WallCuts, MatchTheSphereSurfaceAlongEachLink)
+{
+    // Sphere of radius 2.3 cells at (5.2, 5.1, 4.9) cells: every cut lies on the surface, at the
+    // first crossing of the link from the fluid cell centre.
+    Packing p;
+    p.box.length = {10, 10, 10};
+    p.box.periodic = {true, true, true};
+    const Vec3 centre{5.2, 5.1, 4.9};
+    p.spheres.push_back({centre, 2.3});
+    const VoxelGrid grid = voxelise(p, 10);
+    const auto g = LatticeGeometry::fromVoxels(grid, {true, true, true});
+    const auto cuts = computeWallCuts(p, g, grid.spacing);
+    std::size_t links = 0;
+    for (std::size_t c = 0; c < g.cellCount(); ++c) {
+        if (g.solid[c]) continue;
+        for (int q = 1; q < 19; ++q) links += g.isFluidLink(c, q) ? 0 : 1;
+    }
+    EXPECT_EQ(cuts.size(), links); // one cut per fluid-solid link
+    for (const WallCut& cut : cuts) {
+        const auto x = g.coordinates(cut.cell);
+        ASSERT_GT(cut.delta, 0);
+        ASSERT_LE(cut.delta, 1);
+        Vec3 hit{};
+        for (int a = 0; a < 3; ++a) hit[a] = x[a] + 0.5 + cut.delta * D3Q19::c[cut.q][a];
+        EXPECT_NEAR(norm(hit - centre), 2.3, 1e-9);
+        // Halfway along the link is inside exactly when the cut is before it.
+        Vec3 mid{};
+        for (int a = 0; a < 3; ++a) mid[a] = x[a] + 0.5 + 0.5 * D3Q19::c[cut.q][a];
+        EXPECT_EQ(norm(mid - centre) < 2.3, cut.delta < 0.5);
+    }
+}
+
+TEST(WallCuts, FollowPeriodicImages)
+{
+    // A sphere across the x = 0 face: links that wrap to the far side meet its image.
+    Packing p;
+    p.box.length = {8, 8, 8};
+    p.box.periodic = {true, true, true};
+    p.spheres.push_back({{0.3, 4.0, 4.0}, 1.6});
+    const VoxelGrid grid = voxelise(p, 8);
+    const auto g = LatticeGeometry::fromVoxels(grid, {true, true, true});
+    const auto cuts = computeWallCuts(p, g, grid.spacing);
+    bool wrapped = false;
+    for (const WallCut& cut : cuts) {
+        const auto x = g.coordinates(cut.cell);
+        if (x[0] != 7 || D3Q19::c[cut.q][0] != 1) continue;
+        wrapped = true;
+        Vec3 hit{};
+        for (int a = 0; a < 3; ++a) hit[a] = x[a] + 0.5 + cut.delta * D3Q19::c[cut.q][a];
+        EXPECT_NEAR(norm(hit - Vec3{8.3, 4.0, 4.0}), 1.6, 1e-9);
+    }
+    EXPECT_TRUE(wrapped);
+}
+
+TEST(BoundaryLinks, PressureFacesWallsAndCuts)
+{
+    auto g = LatticeGeometry::empty({4, 4, 6}, {true, false, false});
+    g.pressurePlanes = PressurePlanes{2, 1e-3, -1e-3};
+    g.solid[g.index(2, 2, 3)] = 1;
+    const std::size_t inlet = g.index(1, 1, 0), outlet = g.index(1, 1, 5);
+    EXPECT_EQ(g.boundaryLink(inlet, 6).kind, BoundaryLink::Kind::Pressure); // (0, 0, -1)
+    EXPECT_DOUBLE_EQ(g.boundaryLink(inlet, 6).rhoDev, 1e-3);
+    EXPECT_DOUBLE_EQ(g.boundaryLink(outlet, 5).rhoDev, -1e-3);
+    // Leaving through the inlet and a side wall at once: the wall wins.
+    EXPECT_EQ(g.boundaryLink(g.index(1, 0, 0), 16).kind, BoundaryLink::Kind::Halfway); // (0, -1, -1)
+    // A cut link: Central where the node behind is fluid.
+    const std::size_t cell = g.index(1, 2, 3);
+    g.wallCuts = {{cell, 1, 0.3}}; // (1, 0, 0) towards the solid cell (2, 2, 3)
+    EXPECT_EQ(g.boundaryLink(cell, 1).kind, BoundaryLink::Kind::Central);
+    EXPECT_DOUBLE_EQ(g.boundaryLink(cell, 1).delta, 0.3);
+    g.interpolation = WallInterpolation::Bouzidi;
+    EXPECT_EQ(g.boundaryLink(cell, 1).kind, BoundaryLink::Kind::Bouzidi);
+    EXPECT_TRUE(g.boundaryLink(cell, 1).upstreamFluid);
 }

@@ -1,16 +1,21 @@
 // Tests of lbm/src/Permeability.cpp: lbmDict keys and their errors, the non-percolating case
-// (k = 0 with the reason), and the app's files: permeability.json and fields.vti, and nothing
-// written when the run fails.
+// (k = 0 with the reason), the app's files: permeability.json and fields.vti, nothing written
+// when the run fails, voxel-image input, and a run stopped by SIGINT that -restart continues.
 #include "packfoam/lbm/Permeability.hpp"
 
 #include "packfoam/core/AtomicFile.hpp"
 #include "packfoam/core/Error.hpp"
 #include "packfoam/core/Json.hpp"
 #include "packfoam/core/Log.hpp"
+#include "packfoam/core/Voxeliser.hpp"
+#include "packfoam/core/VtkWriter.hpp"
 
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <csignal>
 #include <filesystem>
+#include <thread>
 
 using namespace packfoam;
 using namespace packfoam::lbm;
@@ -69,8 +74,14 @@ TEST(LbmSettings, BadValuesNameFileLineAndFix)
     const std::string tau = errorOf("collision TRT;\ntau 0.5;");
     EXPECT_NE(tau.find("lbmDict:2"), std::string::npos) << tau;
     EXPECT_NE(tau.find("tau"), std::string::npos) << tau;
-    const std::string drive = errorOf("drive pressure;");
+    const std::string drive = errorOf("drive inflow;");
     EXPECT_NE(drive.find("bodyForce"), std::string::npos) << drive;
+    EXPECT_NE(errorOf("boundary linear;").find("cli"), std::string::npos);
+    const std::string image = errorOf("image \"a.raw\";\nvoxelSize 1e-5;");
+    EXPECT_NE(image.find("dims"), std::string::npos) << image;
+    EXPECT_NE(errorOf("image \"a.raw\"; dims (4 4 0.5); voxelSize 1e-5;").find("dims"), std::string::npos);
+    EXPECT_NE(errorOf("image \"a.vti\"; boundary bouzidi;").find("halfway"), std::string::npos);
+    EXPECT_NE(errorOf("image \"a.vti\"; packing \"constant/packing.csv\";").find("image"), std::string::npos);
     EXPECT_NE(errorOf("collision LBGK;").find("collision"), std::string::npos);
     EXPECT_NE(errorOf("flowDirection w;").find("flowDirection"), std::string::npos);
     EXPECT_NE(errorOf("resolution 2;").find("resolution"), std::string::npos);
@@ -126,5 +137,103 @@ TEST(Permeability, FailedRunWritesNothing)
     options.caseDir = dir;
     EXPECT_THROW(runLbmPermeability(options), NumericalError);
     EXPECT_TRUE(readJson(result).contains("previous"));
+    fs::remove_all(dir);
+}
+
+TEST(LbmSettings, DefaultsFollowTheDesign)
+{
+    const LbmSettings d = readLbmSettings(dict(""));
+    EXPECT_EQ(d.solver.drive, Drive::Pressure); // the paper's inlet/outlet
+    ASSERT_TRUE(d.interpolation.has_value());
+    EXPECT_EQ(*d.interpolation, WallInterpolation::Central);
+    EXPECT_FALSE(readLbmSettings(dict("boundary halfway;")).interpolation.has_value());
+    EXPECT_EQ(*readLbmSettings(dict("boundary bouzidi;")).interpolation, WallInterpolation::Bouzidi);
+    const LbmSettings raw = readLbmSettings(dict("image \"constant/pores.raw\"; dims (8 6 4); voxelSize 2e-6;"));
+    ASSERT_TRUE(raw.image.has_value());
+    EXPECT_EQ(raw.imageCells, (std::array<int, 3>{8, 6, 4}));
+    EXPECT_DOUBLE_EQ(raw.voxelSize, 2e-6);
+    EXPECT_FALSE(raw.interpolation.has_value()); // an image has no surface: halfway
+}
+
+TEST(Permeability, VoxelImageGivesThePackingsHalfwayResult)
+{
+    // The packing's own voxels as a .vti image: the same lattice, so the same k with halfway walls.
+    setQuiet(true);
+    const std::string common = "sides periodic; drive bodyForce; boundary halfway; tolerance 1e-6; writeFields false;";
+    const fs::path dir = makeCase("image", "resolution 12; " + common, 3e-4);
+    CaseOptions options;
+    options.caseDir = dir;
+    runLbmPermeability(options);
+    const double fromPacking = readJson(dir / "postProcessing/lbmPermeability/permeability.json")["permeability"];
+    const VoxelGrid grid = voxelise(readPackingCsv(dir / "constant/packing.csv"), 12);
+    writeVti(dir / "constant/voxels.vti", grid.cells, {grid.spacing, grid.spacing, grid.spacing}, {0, 0, 0},
+             {VtkArray{"solid", 1, grid.solid}});
+    writeTextFile(dir / "system/lbmDict", "image \"constant/voxels.vti\"; " + common);
+    runLbmPermeability(options);
+    const Json j = readJson(dir / "postProcessing/lbmPermeability/permeability.json");
+    EXPECT_NEAR(j["permeability"].get<double>() / fromPacking, 1, 1e-9);
+    EXPECT_EQ(j["image"].get<std::string>(), "constant/voxels.vti");
+    fs::remove_all(dir);
+}
+
+TEST(Permeability, InterruptedRunCheckpointsAndRestarts)
+{
+    setQuiet(true);
+    const fs::path dir = makeCase("stop", "resolution 16; sides periodic; drive bodyForce; tolerance 1e-9; "
+                                          "checkInterval 20; writeFields false;", 3e-4);
+    const fs::path out = dir / "postProcessing" / "lbmPermeability";
+    CaseOptions options;
+    options.caseDir = dir;
+    EXPECT_THROW(runLbmPermeability(options, true), IoError); // nothing to restart from yet
+    // SIGINT while it runs (the handler only sets a flag; the loop stops at its next check).
+    std::thread interrupter([] {
+        std::this_thread::sleep_for(std::chrono::milliseconds(300));
+        std::raise(SIGINT);
+    });
+    const RunOutcome first = runLbmPermeability(options);
+    interrupter.join();
+    ASSERT_EQ(first, RunOutcome::Interrupted);
+    const Json stopped = readJson(out / "permeability.json");
+    EXPECT_FALSE(stopped["converged"].get<bool>());
+    EXPECT_TRUE(stopped["interrupted"].get<bool>());
+    ASSERT_TRUE(fs::exists(out / "checkpoint.bin"));
+    const long stoppedAt = stopped["steps"];
+    EXPECT_EQ(runLbmPermeability(options, true), RunOutcome::Finished);
+    const Json done = readJson(out / "permeability.json");
+    EXPECT_TRUE(done["converged"].get<bool>());
+    EXPECT_FALSE(done["interrupted"].get<bool>());
+    EXPECT_GT(done["steps"].get<long>(), stoppedAt);
+    EXPECT_FALSE(fs::exists(out / "checkpoint.bin"));
+    // The same run without a stop gives the same k and the same step count.
+    fs::remove_all(out);
+    runLbmPermeability(options);
+    const Json straight = readJson(out / "permeability.json");
+    EXPECT_EQ(straight["steps"].get<long>(), done["steps"].get<long>());
+    EXPECT_NEAR(straight["permeability"].get<double>() / done["permeability"].get<double>(), 1, 1e-12);
+    fs::remove_all(dir);
+}
+
+TEST(Permeability, CheckpointOfOtherSettingsIsRefused)
+{
+    setQuiet(true);
+    const fs::path dir = makeCase("refuse", "resolution 12; sides periodic; drive bodyForce; tolerance 1e-12; "
+                                            "checkInterval 10; writeFields false;", 3e-4);
+    CaseOptions options;
+    options.caseDir = dir;
+    requestStop();
+    std::thread interrupter([] {
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        requestStop();
+    });
+    const RunOutcome outcome = runLbmPermeability(options);
+    interrupter.join();
+    ASSERT_EQ(outcome, RunOutcome::Interrupted);
+    writeTextFile(dir / "system/lbmDict", "resolution 12; sides periodic; drive bodyForce; tau 0.8;");
+    try {
+        runLbmPermeability(options, true);
+        FAIL() << "a checkpoint of other settings was accepted";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("without -restart"), std::string::npos) << e.what();
+    }
     fs::remove_all(dir);
 }

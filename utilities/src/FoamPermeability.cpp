@@ -275,7 +275,8 @@ Json computeFoamPermeability(const fs::path& caseDir, double wallTime)
 
     Json j;
     j["permeability"] = k;
-    j["porosity"] = info_.at("porosity");
+    // With buffers k is the packing's, so is the porosity (the buffers are all fluid).
+    j["porosity"] = planes ? info_.at("packingPorosity") : info_.at("porosity");
     j["converged"] = converged;
     j["wallTime"] = wallTime;
     j["method"] = "openfoam-simpleFoam";

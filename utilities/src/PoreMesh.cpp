@@ -425,13 +425,13 @@ CheckMeshSummary parseCheckMeshLog(const std::string& text)
 Json runPoreMeshing(const fs::path& caseDir, int ranks)
 {
     if (ranks < 1) throw InputError("-parallel " + std::to_string(ranks) + ": the number of ranks must be >= 1.");
-    requireOpenFoam(ranks > 1 ? std::vector<std::string>{"blockMesh", "decomposePar", "snappyHexMesh", "reconstructParMesh",
-                                                         "checkMesh", "mpirun"}
-                              : std::vector<std::string>{"blockMesh", "snappyHexMesh", "checkMesh"});
     const fs::path caseJson = caseDir / "postProcessing" / "poreMesh" / "case.json";
     if (!fs::is_regular_file(caseJson))
         throw IoError("no " + caseJson.string() + ": the case was not written by poreMesh; run poreMesh -case " +
                       caseDir.string() + " first.");
+    requireOpenFoam(ranks > 1 ? std::vector<std::string>{"blockMesh", "decomposePar", "snappyHexMesh", "reconstructParMesh",
+                                                         "checkMesh", "mpirun"}
+                              : std::vector<std::string>{"blockMesh", "snappyHexMesh", "checkMesh"});
     const Json caseInfo = readJson(caseJson);
     const int flowAxis = std::string(caseInfo.at("flowDirection"))[0] - 'x';
     const auto block = runFoam(caseDir, {"blockMesh", {}, "", 1});
@@ -526,7 +526,11 @@ std::vector<fs::path> exportMesh(const fs::path& caseDir, const std::string& for
 {
     std::string program;
     std::vector<std::string> args;
-    const std::string caseName = fs::absolute(caseDir).lexically_normal().filename().string();
+    if (!fs::is_directory(caseDir))
+        throw IoError("case folder " + caseDir.string() + " does not exist; run poreMesh -run -case " + caseDir.string() +
+                      " first.");
+    // OpenFOAM names fluentInterface/<case>.msh and EnSight/<case>.case after the physical folder.
+    const std::string caseName = fs::canonical(caseDir).filename().string();
     std::vector<fs::path> files;
     if (format == "fluent") {
         program = "foamMeshToFluent";
@@ -546,11 +550,11 @@ std::vector<fs::path> exportMesh(const fs::path& caseDir, const std::string& for
     } else {
         throw InputError("-export " + format + " is not a known format; use fluent, star, vtk or ensight.");
     }
-    requireOpenFoam({program, "transformPoints"});
     const fs::path caseJson = caseDir / "postProcessing" / "poreMesh" / "case.json";
     if (!fs::is_regular_file(caseJson))
         throw IoError("no " + caseJson.string() + ": export needs a case meshed by poreMesh; run poreMesh -run -case " +
                       caseDir.string() + " first.");
+    requireOpenFoam({program, "transformPoints"});
     const double lengthScale = readJson(caseJson).at("lengthScale").get<double>();
     {
         const MetricPoints metres(caseDir, lengthScale);

@@ -20,7 +20,8 @@ struct FilterResult {
     std::vector<Sphere> spheres; ///< the kept spheres, in their original order
     double volumeFraction = 0;   ///< kept volume over box volume
     /// Scale of the threshold against the paper's: 1 would be Algorithm 3 with its own
-    /// s = alpha v^2 f / v_g; the exact target makes it differ by the sampling noise.
+    /// s = alpha v^2 f / v_g; the exact target makes it differ by the sampling noise
+    /// (meaningful for a normalised f).
     double thresholdScale = 0;
     bool clipped = false;        ///< some spheres had s > 1 (the profile cannot follow f there)
 };

@@ -1,6 +1,7 @@
 // Time stepping of the lattice: the interface shared by the plain dense reference kernel
 // (two lattices, collide then push) and the fast sparse AA-pattern kernel (Bailey et al. 2009),
-// both with TRT/BGK collision, Guo forcing and halfway bounce-back.
+// both with TRT/BGK collision, Guo forcing, halfway or interpolated bounce-back (Bouzidi et al.
+// 2001) and density planes; plus the state in a fixed order for checkpoints.
 #pragma once
 
 #include "packfoam/lbm/Collision.hpp"
@@ -31,10 +32,18 @@ public:
     virtual FlowMoments moments() const = 0;
     /// Velocity (3 per node) and density of every fluid node, nodes in cell order.
     virtual void fields(std::vector<double>& velocity, std::vector<double>& density) const = 0;
+    /// The populations f_q - w_q of every fluid node, q-major: [q * nodes + node], nodes in
+    /// cell order. The same for every kernel; a checkpoint.
+    virtual std::vector<double> state() const = 0;
+    /// Restores a state() of a kernel on the same lattice; InputError if its size differs.
+    virtual void setState(const std::vector<double>& state) = 0;
     virtual std::size_t nodeCount() const = 0;
     /// Bytes of memory per fluid node (populations, neighbour slots and padding).
     virtual double bytesPerNode() const = 0;
 };
+
+/// Throws InputError unless state holds 19 values for each of `nodes` nodes.
+void checkStateSize(const std::vector<double>& state, std::size_t nodes);
 
 /// The obviously correct kernel: dense arrays over all cells, double, collide then push.
 std::unique_ptr<Kernel> makeReferenceKernel(const LatticeGeometry& geometry, const CollisionParameters<double>& p);

@@ -1,6 +1,8 @@
-// The lattice of a permeability run: which cells are solid and which axes wrap, and its sparse
-// form (fluid nodes only, in cell order, with a neighbour look-up) as in the indirect
-// addressing of Mattila et al. (2007); solid nodes are never stored or updated.
+// The lattice of a permeability run: which cells are solid, which axes wrap, where each
+// fluid-solid link cuts the wall (for Bouzidi, Firdaouss & Lallemand 2001) and which faces hold
+// a density (pressure drive), closed by interpolated bounce-back (Bouzidi et al. 2001, or the
+// central linear interpolation of Ginzburg & d'Humieres 2003); its sparse form (fluid nodes only, in cell order) as in the
+// indirect addressing of Mattila et al. (2007); solid nodes are never stored or updated.
 #pragma once
 
 #include "packfoam/core/Voxeliser.hpp"
@@ -14,12 +16,50 @@
 
 namespace packfoam::lbm {
 
+/// Where the link from fluid cell `cell` along D3Q19 direction `q` meets the solid surface:
+/// at fraction `delta` in (0, 1] of the link from the cell centre (1/2 = halfway).
+struct WallCut {
+    std::size_t cell = 0;
+    int q = 0;
+    double delta = 0.5;
+};
+
+/// Density planes on the two faces normal to `axis` (anti-bounce-back, Ginzburg et al. 2008):
+/// rho = 1 + inletRhoDev on the face at coordinate 0, 1 + outletRhoDev on the far face.
+struct PressurePlanes {
+    int axis = 2;
+    double inletRhoDev = 0;
+    double outletRhoDev = 0;
+};
+
+/// How cut links are closed. Bouzidi: linear interpolation of Bouzidi, Firdaouss & Lallemand
+/// (2001), two branches at delta = 1/2. Central: the central linear interpolation (CLI) of
+/// Ginzburg & d'Humieres (2003), f_o(x) = f*_q(x) + k (f*_q(x - c_q) - f*_o(x)),
+/// k = (1 - 2 delta)/(1 + 2 delta): with TRT its permeability does not depend on tau.
+enum class WallInterpolation { Bouzidi, Central };
+
+/// How a link that leaves node x along q (to a solid, a wall or an open face) is closed.
+struct BoundaryLink {
+    enum class Kind { Halfway, Bouzidi, Central, Pressure };
+    Kind kind = Kind::Halfway;
+    double delta = 0.5;          ///< Bouzidi, Central: wall at this fraction of the link
+    bool upstreamFluid = false;  ///< Bouzidi, Central: the node x - c_q is fluid (always for Central)
+    double rhoDev = 0;           ///< Pressure: density deviation of the face
+};
+
 /// Cells and their solid flags; a link leaving the grid on a non-periodic axis hits a wall
-/// (halfway bounce-back at the box face).
+/// (halfway bounce-back at the box face) unless that face is a density plane.
 struct LatticeGeometry {
     std::array<int, 3> cells{0, 0, 0};
     std::array<bool, 3> periodic{true, true, true};
     std::vector<std::uint8_t> solid; ///< 1 solid; index i + nx*(j + ny*k)
+    /// Exact wall positions of fluid-solid links, sorted by (cell, q); links not listed are
+    /// closed halfway. Empty = halfway bounce-back everywhere (the staircase).
+    std::vector<WallCut> wallCuts;
+    /// The scheme for links in wallCuts (Central falls back to Bouzidi where x - c_q is not fluid).
+    WallInterpolation interpolation = WallInterpolation::Central;
+    /// Density inlet/outlet on a non-periodic axis (pressure drive); nullopt = none.
+    std::optional<PressurePlanes> pressurePlanes;
 
     /// From a voxel grid with the given periodic axes.
     static LatticeGeometry fromVoxels(const VoxelGrid& grid, std::array<bool, 3> periodic);
@@ -42,7 +82,22 @@ struct LatticeGeometry {
     /// Linear index of the cell reached from (i,j,k) along c, wrapped on periodic axes;
     /// nullopt when the link leaves the grid through a wall.
     std::optional<std::size_t> neighbour(int i, int j, int k, const std::array<int, 3>& c) const;
+    /// Cell coordinates of a linear index.
+    std::array<int, 3> coordinates(std::size_t cell) const
+    {
+        const auto nx = static_cast<std::size_t>(cells[0]), ny = static_cast<std::size_t>(cells[1]);
+        return {static_cast<int>(cell % nx), static_cast<int>((cell / nx) % ny), static_cast<int>(cell / (nx * ny))};
+    }
+    /// True when the fluid cell's link along q reaches another fluid cell (a plain streaming link).
+    bool isFluidLink(std::size_t cell, int q) const;
+    /// How the link of fluid cell `cell` along q is closed; only for links that are not fluid links.
+    BoundaryLink boundaryLink(std::size_t cell, int q) const;
 };
+
+/// Exact wall cuts of a sphere packing voxelised as `geometry` (cells of edge `spacing` from
+/// the origin): for every fluid cell and direction whose neighbour is solid, the fraction of
+/// the link at which it first enters a sphere or one of its periodic images. Sorted by (cell, q).
+std::vector<WallCut> computeWallCuts(const Packing& packing, const LatticeGeometry& geometry, double spacing);
 
 /// Why the pore space does not carry flow along an axis, or nullopt if some fluid path
 /// joins the first and the last plane (through D3Q19 links).
@@ -62,6 +117,14 @@ public:
     /// q*stride + neighbour, or opposite(q)*stride + n when the link hits a solid or a wall
     /// (halfway bounce-back). Entry (q-1)*slotStride + n, values checked to fit in int32.
     std::vector<std::int32_t> aaSlots(std::size_t stride, std::size_t slotStride) const;
+    /// Every link of a fluid node that is closed by anything but halfway bounce-back,
+    /// as (node, q, how), in node order.
+    struct SpecialLink {
+        std::int32_t node;
+        int q;
+        BoundaryLink link;
+    };
+    std::vector<SpecialLink> specialLinks() const;
 
 private:
     LatticeGeometry geometry_;

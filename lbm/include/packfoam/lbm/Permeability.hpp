@@ -1,6 +1,7 @@
-// lbmPermeability's library side: reads system/lbmDict, voxelises constant/packing.csv,
-// picks a Stokes-regime forcing, solves and writes permeability.json and fields (.vti).
-// Follows the seed paper's Section 5 set-up (D3Q19, flow in z, walls or periodic sides).
+// lbmPermeability's library side: reads system/lbmDict, voxelises constant/packing.csv (or reads
+// a voxel image), picks a Stokes-regime forcing, solves and writes permeability.json and fields;
+// stops on SIGINT with a checkpoint. Follows the seed paper's Section 5 set-up (D3Q19, flow in
+// z, walls on the sides, pressure inlet/outlet).
 #pragma once
 
 #include "packfoam/core/AppArgs.hpp"
@@ -18,6 +19,12 @@ namespace packfoam::lbm {
 /// Everything system/lbmDict says (see readLbmSettings for each key).
 struct LbmSettings {
     std::filesystem::path packing = "constant/packing.csv";
+    /// A voxel image instead of the packing (.vti, or raw bytes with imageCells/voxelSize).
+    std::optional<std::filesystem::path> image;
+    std::array<int, 3> imageCells{0, 0, 0}; ///< dims of a raw image
+    double voxelSize = 0;                   ///< [m], raw image
+    /// boundary cli | bouzidi at the exact sphere cuts; nullopt = halfway (staircase)
+    std::optional<WallInterpolation> interpolation = WallInterpolation::Central;
     int resolution = 64;
     bool wallSides = true;       ///< sides wall (the paper's duct) or periodic
     double reynolds = 0.01;      ///< target pore Reynolds number that sets the forcing
@@ -44,10 +51,20 @@ struct PermeabilityResult {
 /// Voxelises and solves; k = 0 with a note when no fluid path crosses the box.
 PermeabilityResult computePermeability(const Packing& packing, const LbmSettings& settings);
 
+/// Solves on a voxel image (no spheres, so halfway bounce-back on its staircase walls).
+PermeabilityResult computePermeability(const VoxelGrid& image, const LbmSettings& settings);
+
 /// The permeability.json contents of a result.
 Json permeabilityJson(const PermeabilityResult& result, const LbmSettings& settings);
 
-/// The app: -case DIR [-dict FILE]; writes postProcessing/lbmPermeability/.
-void runLbmPermeability(const CaseOptions& options);
+enum class RunOutcome { Finished, Interrupted };
+
+/// Asks a running runLbmPermeability to stop at its next check (what SIGINT does).
+void requestStop();
+
+/// The app: -case DIR [-dict FILE] [-restart]; writes postProcessing/lbmPermeability/. On SIGINT
+/// it stops at the next check, writes checkpoint.bin and a result marked not converged and
+/// interrupted; `restart` continues from that checkpoint.
+RunOutcome runLbmPermeability(const CaseOptions& options, bool restart = false);
 
 } // namespace packfoam::lbm

@@ -1,12 +1,14 @@
 // Darcy permeability on a lattice: drives the flow with a uniform body force (Guo forcing,
-// periodic along the flow), steps a kernel until k = nu <u> / F stops changing, and checks
-// stability (NaN, Mach) on the way. Everything here is in lattice units (see Units.hpp).
+// periodic along the flow) or a density difference between inlet and outlet planes, steps a
+// kernel until k = nu <u> / F stops changing (F = c_s^2 drho / L for the pressure drive), and
+// checks stability (NaN, Mach) on the way. Everything here is in lattice units (see Units.hpp).
 #pragma once
 
 #include "packfoam/lbm/Lattice.hpp"
 
 #include <cstddef>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,6 +17,16 @@ namespace packfoam::lbm {
 enum class CollisionModel { Bgk, Trt };
 enum class Precision { Float, Double };
 enum class KernelChoice { Aa, Reference };
+enum class Drive { BodyForce, Pressure };
+
+std::string toString(Drive drive);
+
+/// Where an interrupted run stopped: its lattice state (Kernel::state()) and progress.
+struct RestartState {
+    std::vector<double> state;
+    long steps = 0;
+    double latticePermeability = 0; ///< k at the last check, for the next relative change
+};
 
 std::string toString(CollisionModel model);
 std::string toString(Precision precision);
@@ -26,7 +38,10 @@ struct SolverSettings {
     Precision precision = Precision::Double;
     KernelChoice kernel = KernelChoice::Aa;
     int flowAxis = 2;            ///< 0 x, 1 y, 2 z
-    double force = 1e-6;         ///< lattice body force density along flowAxis
+    Drive drive = Drive::BodyForce;
+    /// Lattice body force density along flowAxis; for the pressure drive the equivalent
+    /// pressure gradient, drho = force * L / c_s^2 between the planes.
+    double force = 1e-6;
     double tolerance = 1e-6;     ///< converged when |k - k_prev| / |k| over checkInterval steps is below
     long maxSteps = 200000;
     long checkInterval = 100;    ///< steps between convergence checks (even)
@@ -34,6 +49,9 @@ struct SolverSettings {
     double maxMach = 0.1;        ///< stop with NumericalError above this Mach number
     bool progress = true;        ///< progress lines on stdout
     bool keepFields = false;     ///< fill LatticeSolution::velocity and density
+    /// Polled at every check; when it returns true the run stops and returns its state.
+    std::function<bool()> stopRequested;
+    std::optional<RestartState> restart; ///< continue from here instead of rest
 };
 
 struct LatticeSolution {
@@ -43,6 +61,7 @@ struct LatticeSolution {
     double mach = 0;                ///< max |u| / c_s
     double latticeNu = 0;
     bool converged = false;
+    bool interrupted = false;       ///< stopped by stopRequested; `restart` holds the state
     long steps = 0;
     double relativeChange = 0;      ///< last relative change of k
     double wallTime = 0;            ///< [s]
@@ -51,6 +70,7 @@ struct LatticeSolution {
     std::size_t fluidNodes = 0;
     std::vector<double> velocity;   ///< 3 per fluid node (keepFields)
     std::vector<double> density;
+    std::optional<RestartState> restart; ///< when interrupted
 };
 
 /// Refuses settings that cannot run (tau <= 1/2, non-positive tolerance, ...) with InputError.
@@ -58,7 +78,8 @@ void checkSolverSettings(const SolverSettings& settings);
 
 /// Runs the lattice to a steady state and returns its permeability. Throws NumericalError
 /// (and returns nothing) on NaN/Inf or when the Mach number exceeds settings.maxMach.
-/// The flow axis must be periodic (body-force drive).
+/// The body-force drive needs a periodic flow axis; the pressure drive cuts it (density planes
+/// on its two end faces) whatever `geometry.periodic` says.
 LatticeSolution solveLatticePermeability(const LatticeGeometry& geometry, const SolverSettings& settings);
 
 } // namespace packfoam::lbm

@@ -40,7 +40,8 @@ struct FoamRunResult {
 
 /// Runs the command with the case folder as working directory, stdout and stderr to
 /// <case>/<logName>. Sets WM_PROJECT_DIR (to /usr/share/openfoam when unset) and, for
-/// mpirun, OMPI_ALLOW_RUN_AS_ROOT(_CONFIRM). Throws ExternalError "<program> failed (exit N);
+/// mpirun, OMPI_ALLOW_RUN_AS_ROOT(_CONFIRM) as root and OMPI_MCA_mpi_yield_when_idle=1 unless
+/// set. Throws ExternalError "<program> failed (exit N);
 /// see <log>" on a non-zero exit or a "FOAM FATAL" line in the log, and with the apt line
 /// when the program is missing.
 FoamRunResult runFoam(const std::filesystem::path& caseDir, const FoamCommand& command);

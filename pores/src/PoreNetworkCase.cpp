@@ -1,0 +1,80 @@
+// poreNetwork: system/poreNetworkDict keys, network construction and the two result files
+// postProcessing/poreNetwork/{network.json, permeability.json} (DESIGN.md, "Contracts").
+#include "packfoam/pores/PoreNetworkCase.hpp"
+
+#include "packfoam/core/Error.hpp"
+#include "packfoam/core/Json.hpp"
+#include "packfoam/core/Log.hpp"
+#include "packfoam/core/Packing.hpp"
+#include "packfoam/pores/NetworkFlow.hpp"
+#include "packfoam/pores/PoreNetwork.hpp"
+
+#include <chrono>
+
+namespace packfoam::pores {
+
+PoreNetworkSettings readPoreNetworkSettings(const Dictionary& d)
+{
+    PoreNetworkSettings s;
+    // packing: word or "string"; the packing CSV relative to the case; default constant/packing.csv.
+    if (auto p = d.findWord("packing")) s.packing = *p;
+    // flowDirection: x | y | z; the axis of the mean flow; default z (the paper).
+    s.flowAxis = d.getChoice("flowDirection", {"x", "y", "z"}, "z")[0] - 'x';
+    // contactTolerance: number in [0, 0.1]; spheres touch when their gap is below this times
+    // r_i + r_j; default 1e-5.
+    s.contactTolerance = d.getScalarOr("contactTolerance", 1e-5, Range::closed(0, 0.1));
+    d.warnUnused({"packing", "flowDirection", "contactTolerance"});
+    return s;
+}
+
+void runPoreNetwork(const CaseOptions& options)
+{
+    const auto start = std::chrono::steady_clock::now();
+    const std::filesystem::path dictFile = options.dictPath("poreNetworkDict");
+    PoreNetworkSettings settings;
+    if (std::filesystem::exists(dictFile)) {
+        settings = readPoreNetworkSettings(Dictionary::readFile(dictFile));
+    } else if (!options.dict.empty()) {
+        throw IoError("poreNetwork: the dictionary " + dictFile.string() + " given by -dict does not exist.");
+    }
+    const Packing packing = readPackingCsv(options.caseDir / settings.packing);
+    info("poreNetwork: " + std::to_string(packing.spheres.size()) + " spheres, flow along " +
+         std::string(1, static_cast<char>('x' + settings.flowAxis)));
+    NetworkOptions networkOptions;
+    networkOptions.contactTolerance = settings.contactTolerance;
+    const PoreNetwork network = buildPoreNetwork(packing, networkOptions);
+    const double buildTime = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    Json net = networkJson(network, settings.flowAxis);
+    const double wallTime = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+    Json k;
+    k["method"] = "poreNetwork";
+    k["permeability"] = net["networkPermeability"];
+    k["porosity"] = network.porosity;
+    k["converged"] = true; // the pressure solve throws unless it converged
+    k["percolating"] = net["percolating"];
+    k["wallTime"] = wallTime;
+    k["networkTime"] = buildTime;
+    k["flowDirection"] = net["flowDirection"];
+    k["pores"] = network.pores.size();
+    k["throats"] = network.throats.size();
+    k["rMin"] = net["rMin"];
+    k["rMax"] = net["rMax"];
+    k["tortuosity"] = net["tortuosity"];
+    k["kappaHat"] = net["kappaHat"];
+    k["conductance"] = "Hagen-Poiseuille on the facet hydraulic radius, g = A Rh^2 / (2 mu L) (Chareyre et al. 2012)";
+
+    const std::filesystem::path out = options.caseDir / "postProcessing" / "poreNetwork";
+    writeJson(out / "network.json", net);
+    writeJson(out / "permeability.json", k);
+    info("pores " + std::to_string(network.pores.size()) + ", throats " + std::to_string(network.throats.size()) +
+         ", coordination " + formatNumber(network.coordinationNumber(), 4) + ", contacts " +
+         std::to_string(network.contacts));
+    info("rMin " + formatNumber(net["rMin"].get<double>(), 5) + " m, rMax " + formatNumber(net["rMax"].get<double>(), 5) +
+         " m, tortuosity " + (net["tortuosity"].is_null() ? std::string("-") : formatNumber(net["tortuosity"].get<double>(), 4)) +
+         ", kappaHat " + (net["kappaHat"].is_null() ? std::string("-") : formatNumber(net["kappaHat"].get<double>(), 5)) + " m^2");
+    info("network permeability " + formatNumber(k["permeability"].get<double>(), 5) + " m^2 in " +
+         formatNumber(wallTime, 3) + " s; wrote " + (out / "network.json").string() + " and permeability.json");
+}
+
+} // namespace packfoam::pores

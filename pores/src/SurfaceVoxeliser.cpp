@@ -1,0 +1,216 @@
+// Closed STL surfaces as the solid: a binary/ASCII STL reader (3D Systems 1989 layout), checks
+// for open, non-manifold, mis-oriented and self-intersecting surfaces (CGAL Polygon Mesh
+// Processing), and cell-centre classification with CGAL's Side_of_triangle_mesh (AABB tree).
+#include "packfoam/pores/SurfaceVoxeliser.hpp"
+
+#include "packfoam/core/AtomicFile.hpp"
+#include "packfoam/core/Error.hpp"
+#include "packfoam/core/Log.hpp"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
+#include <CGAL/Side_of_triangle_mesh.h>
+#include <CGAL/Surface_mesh.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <sstream>
+#include <string>
+
+namespace packfoam::pores {
+
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point = Kernel::Point_3;
+using Mesh = CGAL::Surface_mesh<Point>;
+
+/// Adds a vertex, merging it with an identical earlier one.
+std::uint32_t vertexIndex(TriangleMesh& mesh, std::map<std::array<double, 3>, std::uint32_t>& seen, const Vec3& p)
+{
+    const auto [it, added] = seen.try_emplace({p.x, p.y, p.z}, static_cast<std::uint32_t>(mesh.vertices.size()));
+    if (added) mesh.vertices.push_back(p);
+    return it->second;
+}
+
+TriangleMesh readBinaryStl(const std::string& bytes, std::uint32_t count)
+{
+    TriangleMesh mesh;
+    std::map<std::array<double, 3>, std::uint32_t> seen;
+    mesh.triangles.reserve(count);
+    for (std::uint32_t t = 0; t < count; ++t) {
+        const char* rec = bytes.data() + 84 + 50 * static_cast<std::size_t>(t) + 12; // skip the normal
+        std::array<std::uint32_t, 3> tri{};
+        for (int v = 0; v < 3; ++v) {
+            float xyz[3];
+            std::memcpy(xyz, rec + 12 * v, 12);
+            tri[static_cast<std::size_t>(v)] = vertexIndex(mesh, seen, {xyz[0], xyz[1], xyz[2]});
+        }
+        mesh.triangles.push_back(tri);
+    }
+    return mesh;
+}
+
+TriangleMesh readAsciiStl(const std::string& text, const std::string& source)
+{
+    TriangleMesh mesh;
+    std::map<std::array<double, 3>, std::uint32_t> seen;
+    std::istringstream in(text);
+    std::string word;
+    std::vector<std::uint32_t> corners;
+    int line = 1;
+    while (in >> word) {
+        if (word != "vertex") continue;
+        Vec3 p;
+        if (!(in >> p.x >> p.y >> p.z))
+            throw InputError(source + ": an ASCII STL 'vertex' is not followed by three numbers (near vertex " +
+                             std::to_string(line) + "); the file is malformed.");
+        ++line;
+        corners.push_back(vertexIndex(mesh, seen, p));
+        if (corners.size() == 3) {
+            mesh.triangles.push_back({corners[0], corners[1], corners[2]});
+            corners.clear();
+        }
+    }
+    if (!corners.empty())
+        throw InputError(source + ": the ASCII STL ends inside a facet (a vertex count not divisible by 3).");
+    return mesh;
+}
+
+Mesh toSurfaceMesh(const TriangleMesh& mesh)
+{
+    std::vector<Point> points;
+    points.reserve(mesh.vertices.size());
+    for (const Vec3& p : mesh.vertices) points.emplace_back(p.x, p.y, p.z);
+    std::vector<std::vector<std::size_t>> faces;
+    faces.reserve(mesh.triangles.size());
+    for (const auto& tri : mesh.triangles) faces.push_back({tri[0], tri[1], tri[2]});
+    Mesh sm;
+    CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(points, faces, sm);
+    return sm;
+}
+
+} // namespace
+
+TriangleMesh readStl(const std::filesystem::path& file)
+{
+    const std::string bytes = readTextFile(file);
+    const std::string source = file.string();
+    TriangleMesh mesh;
+    std::uint32_t count = 0;
+    if (bytes.size() >= 84) std::memcpy(&count, bytes.data() + 80, 4);
+    if (bytes.size() >= 84 && bytes.size() == 84 + 50 * static_cast<std::size_t>(count))
+        mesh = readBinaryStl(bytes, count);
+    else if (bytes.rfind("solid", 0) == 0)
+        mesh = readAsciiStl(bytes, source);
+    else
+        throw InputError(source + ": neither binary STL (" + std::to_string(bytes.size()) +
+                         " bytes where the header's triangle count needs " +
+                         std::to_string(84 + 50 * static_cast<std::size_t>(count)) +
+                         ") nor ASCII STL (no leading 'solid'); write it again as binary STL.");
+    if (mesh.triangles.empty()) throw InputError(source + ": the STL file has no triangles.");
+    return mesh;
+}
+
+void checkClosedSurface(const TriangleMesh& mesh, const std::string& source)
+{
+    if (mesh.triangles.empty()) throw InputError(source + ": the surface has no triangles.");
+    // Every directed edge of a closed, consistently oriented 2-manifold occurs once, its reverse once.
+    std::map<std::pair<std::uint32_t, std::uint32_t>, int> directed;
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+        const auto& tri = mesh.triangles[t];
+        for (auto v : tri)
+            if (v >= mesh.vertices.size())
+                throw InputError(source + ": triangle " + std::to_string(t) + " refers to a vertex that does not exist.");
+        const Vec3 a = mesh.vertices[tri[0]], b = mesh.vertices[tri[1]], c = mesh.vertices[tri[2]];
+        if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2] || !(norm(cross(b - a, c - a)) > 0))
+            throw InputError(source + ": triangle " + std::to_string(t) + " is degenerate (zero area); remove it "
+                             "or repair the surface.");
+        for (int e = 0; e < 3; ++e) ++directed[{tri[static_cast<std::size_t>(e)], tri[static_cast<std::size_t>((e + 1) % 3)]}];
+    }
+    auto at = [&](std::uint32_t v) {
+        const Vec3& p = mesh.vertices[v];
+        return "(" + formatNumber(p.x) + ", " + formatNumber(p.y) + ", " + formatNumber(p.z) + ")";
+    };
+    for (const auto& [edge, count] : directed) {
+        const auto rev = directed.find({edge.second, edge.first});
+        const int back = rev == directed.end() ? 0 : rev->second;
+        if (count == 1 && back == 0)
+            throw InputError(source + ": the surface is open: the edge " + at(edge.first) + " - " + at(edge.second) +
+                             " borders only one triangle. A solid needs a closed (watertight) surface; close the "
+                             "hole in the CAD tool or with a mesh repair.");
+        if (count + back > 2)
+            throw InputError(source + ": the surface is non-manifold: the edge " + at(edge.first) + " - " +
+                             at(edge.second) + " borders " + std::to_string(count + back) +
+                             " triangles (at most 2 allowed); separate the touching parts.");
+        if (count > 1 || back != 1)
+            throw InputError(source + ": the surface is not consistently oriented at the edge " + at(edge.first) +
+                             " - " + at(edge.second) + "; make every triangle's winding agree (outward normals).");
+    }
+    const Mesh sm = toSurfaceMesh(mesh);
+    if (CGAL::Polygon_mesh_processing::does_self_intersect(sm)) {
+        std::vector<std::pair<Mesh::Face_index, Mesh::Face_index>> pairs;
+        CGAL::Polygon_mesh_processing::self_intersections(sm, std::back_inserter(pairs));
+        std::string where;
+        if (!pairs.empty()) {
+            const auto h = sm.halfedge(pairs.front().first);
+            const Point& p = sm.point(sm.target(h));
+            where = " (" + std::to_string(pairs.size()) + " pairs of triangles, one near (" + formatNumber(p.x()) +
+                    ", " + formatNumber(p.y()) + ", " + formatNumber(p.z()) + "))";
+        }
+        throw InputError(source + ": the surface intersects itself" + where +
+                         "; inside and outside are then undefined. Merge the overlapping parts into one closed "
+                         "surface (a boolean union) before using it as a solid.");
+    }
+}
+
+VoxelGrid voxeliseSurface(const TriangleMesh& mesh, const Box& box, int cellsAlongLongestEdge, const std::string& source)
+{
+    if (cellsAlongLongestEdge < 1)
+        throw InputError("voxeliseSurface: resolution " + std::to_string(cellsAlongLongestEdge) +
+                         " is not allowed; use at least 1 cell along the longest box edge.");
+    checkClosedSurface(mesh, source);
+    // The grid of core's voxelise, so that both solvers see the same cells.
+    const double longest = std::max({box.length.x, box.length.y, box.length.z});
+    if (!(longest > 0)) throw InputError("voxeliseSurface: the box has no positive edge length.");
+    VoxelGrid grid;
+    grid.spacing = longest / cellsAlongLongestEdge;
+    double total = 1;
+    for (int a = 0; a < 3; ++a) {
+        grid.cells[static_cast<std::size_t>(a)] = std::max(1, static_cast<int>(std::lround(box.length[a] / grid.spacing)));
+        total *= grid.cells[static_cast<std::size_t>(a)];
+    }
+    if (total > 2147483647.0)
+        throw InputError("voxeliseSurface: resolution " + std::to_string(cellsAlongLongestEdge) + " gives " +
+                         formatNumber(total, 4) + " cells, more than 2^31; lower the resolution.");
+    grid.solid.assign(grid.cellCount(), 0);
+
+    const Mesh sm = toSurfaceMesh(mesh);
+    const CGAL::Side_of_triangle_mesh<Mesh, Kernel> inside(sm);
+    Vec3 lo = mesh.vertices.front(), hi = lo;
+    for (const Vec3& p : mesh.vertices)
+        for (int a = 0; a < 3; ++a) { lo[a] = std::min(lo[a], p[a]); hi[a] = std::max(hi[a], p[a]); }
+    const double h = grid.spacing;
+    auto range = [&](int a) {
+        const int n = grid.cells[static_cast<std::size_t>(a)];
+        return std::array<int, 2>{std::max(0, static_cast<int>(std::floor(lo[a] / h - 0.5))),
+                                  std::min(n - 1, static_cast<int>(std::ceil(hi[a] / h - 0.5)))};
+    };
+    const auto rx = range(0), ry = range(1), rz = range(2);
+    for (int k = rz[0]; k <= rz[1]; ++k)
+        for (int j = ry[0]; j <= ry[1]; ++j)
+            for (int i = rx[0]; i <= rx[1]; ++i)
+                if (inside(Point((i + 0.5) * h, (j + 0.5) * h, (k + 0.5) * h)) == CGAL::ON_BOUNDED_SIDE)
+                    grid.solid[grid.index(i, j, k)] = 1;
+    return grid;
+}
+
+VoxelGrid voxeliseSurface(const std::filesystem::path& stl, const Box& box, int cellsAlongLongestEdge)
+{
+    return voxeliseSurface(readStl(stl), box, cellsAlongLongestEdge, stl.string());
+}
+
+} // namespace packfoam::pores

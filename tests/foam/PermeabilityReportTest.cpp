@@ -1,0 +1,250 @@
+// Tests utilities/src/PermeabilityReport.cpp: the Zick & Homsy (1982) and Kozeny–Carman
+// references, file patterns, missing and unconverged runs, Richardson extrapolation (Celik et
+// al. 2008) on manufactured series, the written report, its checks and its gnuplot plots.
+#include "packfoam/core/AtomicFile.hpp"
+#include "packfoam/core/Dictionary.hpp"
+#include "packfoam/core/Error.hpp"
+#include "packfoam/core/Json.hpp"
+#include "packfoam/core/Packing.hpp"
+#include "packfoam/foam/PermeabilityReport.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+
+using namespace packfoam;
+using namespace packfoam::foam;
+namespace fs = std::filesystem;
+
+namespace {
+
+Packing simpleCubic(double c, bool periodic, int count = 1)
+{
+    Packing p;
+    p.box.length = {1e-3, 1e-3, 1e-3};
+    p.box.periodic = {periodic, periodic, periodic};
+    const double r = std::cbrt(3 * c / (4 * std::numbers::pi * count)) * 1e-3;
+    for (int i = 0; i < count; ++i) p.spheres.push_back({{2.5e-4 + 5e-4 * i, 5e-4, 5e-4}, r});
+    return p;
+}
+
+class TempDir {
+public:
+    TempDir()
+    {
+        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+        path_ = fs::temp_directory_path() / ("packfoam-report-" + std::string(info->name()) + "-" + std::to_string(::getpid()));
+        fs::remove_all(path_);
+        fs::create_directories(path_);
+    }
+    ~TempDir() { fs::remove_all(path_); }
+    const fs::path& path() const { return path_; }
+
+private:
+    fs::path path_;
+};
+
+// A permeability.json as lbmPermeability writes it.
+void writeLbmRun(const fs::path& caseDir, int resolution, double k, bool converged, double wallTime,
+                 const std::string& collision = "TRT")
+{
+    Json j;
+    j["method"] = "lbm";
+    j["permeability"] = k;
+    j["porosity"] = 0.784;
+    j["converged"] = converged;
+    j["percolating"] = true;
+    j["wallTime"] = wallTime;
+    j["steps"] = 1000;
+    j["resolution"] = resolution;
+    j["collision"] = collision;
+    j["precision"] = "double";
+    writeJson(caseDir / "postProcessing" / "lbmPermeability" / "permeability.json", j);
+}
+
+} // namespace
+
+TEST(PermeabilityReport, ZickHomsyDragMatchesTheirTableAndTheDiluteSeries)
+{
+    // At the table's points the drag is theirs; the dilute series agrees with the table at
+    // c = 0.027 and 0.064 to the 0.1-0.5 % the series is known for.
+    EXPECT_NEAR(zickHomsyDrag(0.216), 7.442, 1e-9);
+    EXPECT_NEAR(zickHomsyDrag(0.343), 15.4, 1e-9);
+    EXPECT_NEAR(zickHomsyDrag(0.027) / 2.008, 1.0, 5e-3);
+    EXPECT_NEAR(zickHomsyDrag(0.064) / 2.810, 1.0, 5e-3);
+    // Monotone and continuous across the switch from series to table at c = 0.125.
+    EXPECT_NEAR(zickHomsyDrag(0.1249999) / zickHomsyDrag(0.125), 1.0, 5e-3);
+    double last = 0;
+    for (double c = 0.01; c < 0.52; c += 0.01) {
+        EXPECT_GT(zickHomsyDrag(c), last) << "c = " << c;
+        last = zickHomsyDrag(c);
+    }
+    EXPECT_THROW(zickHomsyDrag(0.6), InputError);
+    EXPECT_THROW(zickHomsyDrag(0.0), InputError);
+}
+
+TEST(PermeabilityReport, SimpleCubicReferenceIsZickHomsysKOverASquared)
+{
+    const Packing p = simpleCubic(0.216, true);
+    const ReferenceValue r = referenceFromPacking("zickHomsy", p);
+    const double a = p.spheres[0].radius;
+    EXPECT_NEAR(r.permeability / (a * a), 0.13824, 2e-4); // Zick & Homsy (1982), Table 2
+    // Darcy's law for one sphere per cell: k = L³/(6π a K)
+    EXPECT_NEAR(r.permeability, 1e-9 / (6 * std::numbers::pi * a * zickHomsyDrag(p.volumeFraction())), 1e-6 * r.permeability);
+    EXPECT_NE(r.source.find("Zick"), std::string::npos);
+}
+
+TEST(PermeabilityReport, ZickHomsyRefusesWhatIsNotASimpleCubicArray)
+{
+    EXPECT_THROW(referenceFromPacking("zickHomsy", simpleCubic(0.2, false)), InputError);
+    EXPECT_THROW(referenceFromPacking("zickHomsy", simpleCubic(0.2, true, 2)), InputError);
+    EXPECT_THROW(referenceFromPacking("ergun", simpleCubic(0.2, true)), InputError);
+}
+
+TEST(PermeabilityReport, KozenyCarmanScalesWithDiameterSquaredAndGrowsWithPorosity)
+{
+    EXPECT_NEAR(kozenyCarmanPermeability(0.4, 2e-3) / kozenyCarmanPermeability(0.4, 1e-3), 4.0, 1e-12);
+    EXPECT_GT(kozenyCarmanPermeability(0.45, 1e-3), kozenyCarmanPermeability(0.40, 1e-3));
+    EXPECT_THROW(kozenyCarmanPermeability(1.2, 1e-3), InputError);
+    // Equal spheres: the Sauter diameter is the diameter.
+    const Packing p = simpleCubic(0.3, false, 2);
+    const ReferenceValue r = referenceFromPacking("kozenyCarman", p);
+    EXPECT_NEAR(r.permeability, kozenyCarmanPermeability(0.7, 2 * p.spheres[0].radius), 1e-9 * r.permeability);
+}
+
+TEST(PermeabilityReport, PatternsMatchFoldersSortedAndNothingWhenAbsent)
+{
+    TempDir t;
+    for (int n : {24, 16, 32}) writeLbmRun(t.path() / ("lbm-" + std::to_string(n)), n, 1e-9, true, 1);
+    fs::create_directories(t.path() / "other");
+    const auto files = expandPattern(t.path(), "lbm-*/postProcessing/lbmPermeability/permeability.json");
+    ASSERT_EQ(files.size(), 3u);
+    EXPECT_EQ(files[0].parent_path().parent_path().parent_path().filename(), "lbm-16");
+    EXPECT_EQ(files[2].parent_path().parent_path().parent_path().filename(), "lbm-32");
+    EXPECT_EQ(expandPattern(t.path(), "lbm-?6/postProcessing/lbmPermeability/permeability.json").size(), 1u);
+    EXPECT_TRUE(expandPattern(t.path(), "foam-*/postProcessing/foamPermeability/permeability.json").empty());
+    EXPECT_EQ(expandPattern(t.path(), "lbm-24/postProcessing/lbmPermeability/permeability.json").size(), 1u);
+}
+
+TEST(PermeabilityReport, RichardsonRecoversAManufacturedLimitAndOrder)
+{
+    // k(h) = k0 (1 + C h^p) with h = 1/n: the extrapolation gives k0 and the order p.
+    for (double p : {1.0, 2.0}) {
+        std::vector<ReportRow> rows;
+        for (int n : {16, 24, 40}) {
+            ReportRow r;
+            r.name = "n" + std::to_string(n);
+            r.series = "lbm TRT";
+            r.converged = true;
+            r.resolution = n;
+            r.permeability = 2e-9 * (1 + 3.0 * std::pow(1.0 / n, p));
+            rows.push_back(r);
+        }
+        ReportRow bad = rows[0]; // an unconverged run must not enter the extrapolation
+        bad.resolution = 64;
+        bad.converged = false;
+        bad.permeability = 5e-9;
+        rows.push_back(bad);
+        const auto g = computeGridConvergence(rows);
+        ASSERT_EQ(g.size(), 1u);
+        EXPECT_NEAR(g[0].order, p, 1e-6);
+        EXPECT_NEAR(g[0].extrapolated / 2e-9, 1.0, 1e-9);
+        EXPECT_FALSE(g[0].oscillatory);
+        EXPECT_DOUBLE_EQ(g[0].resolutions[0], 40);
+        // GCI bounds the fine-grid error with the factor 1.25
+        const double fineError = std::abs(*rows[2].permeability / 2e-9 - 1);
+        EXPECT_NEAR(g[0].gci, 1.25 * fineError * 2e-9 / *rows[2].permeability, 1e-9);
+    }
+}
+
+TEST(PermeabilityReport, ReportShowsMissingAndUnconvergedAndChecksFail)
+{
+    TempDir t;
+    writeLbmRun(t.path() / "lbm-16", 16, 1.02e-9, true, 0.5);
+    writeLbmRun(t.path() / "lbm-24", 24, 1.01e-9, true, 1.5);
+    writeLbmRun(t.path() / "lbm-32", 32, 1.6e-9, false, 4.0);
+    writeTextFile(t.path() / "system" / "reportDict",
+                  "title \"unit test\";\nresults ( \"lbm-*/postProcessing/lbmPermeability/permeability.json\"\n"
+                  "  \"foam-16/postProcessing/foamPermeability/permeability.json\" );\n"
+                  "reference { type value; value 1e-9; source \"made up\"; }\nplots false;\n");
+    ReportSettings s = readReportSettings(Dictionary::readFile(t.path() / "system" / "reportDict"), t.path());
+    ASSERT_TRUE(s.reference);
+    const auto rows = collectRows(s);
+    ASSERT_EQ(rows.size(), 4u);
+    EXPECT_TRUE(rows[3].missing);
+    EXPECT_EQ(rows[3].name, "foam-16");
+    EXPECT_FALSE(rows[2].usable());
+    EXPECT_NEAR(*rows[0].relativeError(), 0.02, 1e-9);
+
+    const Json j = writePermeabilityReport(s);
+    const std::string md = readTextFile(s.outputDir / "report.md");
+    EXPECT_NE(md.find("**missing**"), std::string::npos);
+    EXPECT_NE(md.find("**not converged**"), std::string::npos);
+    EXPECT_NE(md.find("+2 %"), std::string::npos) << md;
+    EXPECT_EQ(j["cases"].size(), 4u);
+    // The unconverged run is not in the k-against-resolution series of its method.
+    const std::string data = readTextFile(s.outputDir / "k-vs-resolution.dat");
+    const auto notConverged = data.find("# not converged");
+    ASSERT_NE(notConverged, std::string::npos);
+    EXPECT_EQ(data.substr(0, notConverged).find("32 "), std::string::npos) << data;
+
+    s.requireAll = true;
+    EXPECT_THROW(writePermeabilityReport(s), NumericalError);
+    s.requireAll = false;
+    s.maxError = 0.015;
+    try {
+        writePermeabilityReport(s);
+        FAIL() << "maxError 1.5 % must fail on the +2 % run";
+    } catch (const NumericalError& e) {
+        EXPECT_NE(std::string(e.what()).find("lbm-16"), std::string::npos) << e.what();
+        EXPECT_EQ(std::string(e.what()).find("lbm-24"), std::string::npos) << e.what();
+    }
+    EXPECT_TRUE(fs::is_regular_file(s.outputDir / "report.md"));
+}
+
+TEST(PermeabilityReport, BadReportDictNamesTheKey)
+{
+    TempDir t;
+    try {
+        readReportSettings(Dictionary::parse("title x;", "reportDict"), t.path());
+        FAIL();
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("results"), std::string::npos) << e.what();
+    }
+    EXPECT_THROW(readReportSettings(Dictionary::parse("results ( 3 );", "reportDict"), t.path()), InputError);
+    EXPECT_THROW(readReportSettings(Dictionary::parse("results ( (\"a\" -1) );", "reportDict"), t.path()), InputError);
+    EXPECT_THROW(readReportSettings(Dictionary::parse("results ( \"a\" ); reference { type magic; }", "reportDict"), t.path()),
+                 InputError);
+}
+
+TEST(PermeabilityReport, GnuplotMakesBothPictures)
+{
+    if (std::system("command -v gnuplot > /dev/null 2>&1") != 0) GTEST_SKIP() << "gnuplot is not on PATH (apt-get install -y gnuplot)";
+    TempDir t;
+    std::vector<ReportRow> rows;
+    for (int n : {16, 24, 32}) {
+        for (const char* series : {"lbm TRT", "openfoam-simpleFoam"}) {
+            ReportRow r;
+            r.name = series + std::to_string(n);
+            r.series = series;
+            r.converged = true;
+            r.resolution = n;
+            r.wallTime = n * 0.1;
+            r.permeability = 1e-9 * (1 + 1.0 / n);
+            r.reference = ReferenceValue{1e-9, "test"};
+            rows.push_back(r);
+        }
+    }
+    const auto made = writePlots(t.path(), rows, ReferenceValue{1e-9, "test"}, true);
+    ASSERT_EQ(made.size(), 2u);
+    for (const std::string& png : made) {
+        std::ifstream in(t.path() / png, std::ios::binary);
+        char magic[4] = {};
+        in.read(magic, 4);
+        EXPECT_EQ(std::string(magic + 1, 3), "PNG") << png;
+    }
+}

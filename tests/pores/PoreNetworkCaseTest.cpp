@@ -1,0 +1,66 @@
+// Tests of pores/src/PoreNetworkCase.cpp: the poreNetwork case files and dictionary errors.
+#include "packfoam/core/AtomicFile.hpp"
+#include "packfoam/core/Error.hpp"
+#include "packfoam/core/Json.hpp"
+#include "packfoam/core/Packing.hpp"
+#include "packfoam/pores/PoreNetworkCase.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+using namespace packfoam;
+using namespace packfoam::pores;
+
+namespace {
+
+std::filesystem::path makeCase(const std::string& name)
+{
+    const auto dir = std::filesystem::temp_directory_path() / ("packfoam-porecase-" + std::to_string(::getpid())) / name;
+    std::filesystem::remove_all(dir);
+    Packing p;
+    p.box.length = {1e-3, 1e-3, 1e-3};
+    p.box.periodic = {true, true, true};
+    p.spheres = {{{5e-4, 5e-4, 5e-4}, 3.722e-4}};
+    writePackingCsv(dir / "constant" / "packing.csv", p);
+    return dir;
+}
+
+} // namespace
+
+TEST(PoreNetworkCase, WritesNetworkAndPermeabilityFiles)
+{
+    const auto dir = makeCase("ok");
+    writeTextFile(dir / "system" / "poreNetworkDict", "flowDirection x;\n");
+    CaseOptions o;
+    o.caseDir = dir;
+    runPoreNetwork(o);
+    const Json net = readJson(dir / "postProcessing/poreNetwork/network.json");
+    ASSERT_TRUE(net["pores"].is_array());
+    EXPECT_EQ(net["pores"].size(), 1u);
+    EXPECT_EQ(net["throats"].size(), 3u);
+    EXPECT_TRUE(net["throats"][0]["pores"].is_array());
+    EXPECT_EQ(net["flowDirection"], "x");
+    for (const char* key : {"rMin", "rMax", "tortuosity", "kappaHat"}) EXPECT_GT(net[key].get<double>(), 0) << key;
+    const Json k = readJson(dir / "postProcessing/poreNetwork/permeability.json");
+    EXPECT_EQ(k["method"], "poreNetwork");
+    EXPECT_GT(k["permeability"].get<double>(), 0);
+    EXPECT_TRUE(k["converged"].get<bool>());
+    for (const char* key : {"porosity", "wallTime"}) EXPECT_TRUE(k.contains(key)) << key;
+}
+
+TEST(PoreNetworkCase, BadFlowDirectionNamesTheLine)
+{
+    const auto dir = makeCase("bad");
+    writeTextFile(dir / "system" / "poreNetworkDict", "// flow\nflowDirection w;\n");
+    CaseOptions o;
+    o.caseDir = dir;
+    try {
+        runPoreNetwork(o);
+        FAIL() << "expected an InputError";
+    } catch (const InputError& e) {
+        EXPECT_THAT(e.what(), ::testing::HasSubstr("poreNetworkDict:2"));
+        EXPECT_THAT(e.what(), ::testing::HasSubstr("flowDirection"));
+    }
+}

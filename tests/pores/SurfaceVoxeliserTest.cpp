@@ -1,0 +1,130 @@
+// Tests of pores/src/SurfaceVoxeliser.cpp: an STL icosphere voxelised against the analytic
+// sphere to within its facet error, STL round trips, and the errors for bad surfaces.
+#include "packfoam/core/AtomicFile.hpp"
+#include "packfoam/core/Error.hpp"
+#include "packfoam/pores/SurfaceVoxeliser.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+
+using namespace packfoam;
+using namespace packfoam::pores;
+using ::testing::HasSubstr;
+
+namespace {
+
+std::filesystem::path tempFile(const std::string& name)
+{
+    const auto dir = std::filesystem::temp_directory_path() / ("packfoam-pores-" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    return dir / name;
+}
+
+std::string errorOf(const TriangleMesh& mesh)
+{
+    try {
+        checkClosedSurface(mesh, "test.stl");
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+} // namespace
+
+TEST(SurfaceVoxeliser, SphereMatchesTheAnalyticVoxelisationOutsideTheFacetBand)
+{
+    const Vec3 c{0.52e-3, 0.47e-3, 0.5e-3};
+    const double r = 0.33e-3;
+    const TriangleMesh mesh = sphereMesh(c, r, 3);
+    const auto file = tempFile("sphere.stl");
+    writeStlBinary(file, mesh, "sphere");
+    const TriangleMesh back = readStl(file);
+    EXPECT_EQ(back.vertices.size(), mesh.vertices.size()); // shared vertices merged again
+    EXPECT_EQ(back.triangles.size(), mesh.triangles.size());
+
+    Packing p;
+    p.box.length = {1e-3, 1e-3, 1e-3};
+    p.spheres = {{c, r}};
+    const int n = 40;
+    const VoxelGrid analytic = voxelise(p, n);
+    const VoxelGrid surface = voxeliseSurface(file, p.box, n);
+    ASSERT_EQ(surface.cells, analytic.cells);
+    // The polyhedron lies between its nearest facet plane and its farthest vertex.
+    double inner = std::numeric_limits<double>::infinity(), outer = 0;
+    for (const Vec3& v : mesh.vertices) outer = std::max(outer, norm(v - c));
+    for (const auto& t : mesh.triangles) {
+        const Vec3 a = mesh.vertices[t[0]], b = mesh.vertices[t[1]], d = mesh.vertices[t[2]];
+        const Vec3 nrm = cross(b - a, d - a);
+        inner = std::min(inner, std::abs(dot(a - c, nrm)) / norm(nrm));
+    }
+    ASSERT_LT(inner, r);
+    ASSERT_GT(outer, r);
+    int mismatched = 0, solid = 0;
+    for (int k = 0; k < n; ++k)
+        for (int j = 0; j < n; ++j)
+            for (int i = 0; i < n; ++i) {
+                const std::size_t id = analytic.index(i, j, k);
+                const double d = norm(Vec3{(i + 0.5) * analytic.spacing, (j + 0.5) * analytic.spacing,
+                                           (k + 0.5) * analytic.spacing} - c);
+                solid += surface.solid[id];
+                if (surface.solid[id] == analytic.solid[id]) continue;
+                ++mismatched;
+                EXPECT_TRUE(d >= inner && d <= outer) << "cell " << i << " " << j << " " << k << " at " << d / r << " r";
+            }
+    EXPECT_GT(solid, 1000);
+    EXPECT_LT(mismatched, solid / 20);
+}
+
+TEST(SurfaceVoxeliser, ReadsAsciiStl)
+{
+    const auto file = tempFile("tet.stl");
+    // A tetrahedron with outward winding, as ASCII STL.
+    writeTextFile(file, "solid tet\n"
+                        "facet normal 0 0 -1\n outer loop\n vertex 0 0 0\n vertex 0 1 0\n vertex 1 0 0\n endloop\nendfacet\n"
+                        "facet normal 0 -1 0\n outer loop\n vertex 0 0 0\n vertex 1 0 0\n vertex 0 0 1\n endloop\nendfacet\n"
+                        "facet normal -1 0 0\n outer loop\n vertex 0 0 0\n vertex 0 0 1\n vertex 0 1 0\n endloop\nendfacet\n"
+                        "facet normal 1 1 1\n outer loop\n vertex 1 0 0\n vertex 0 1 0\n vertex 0 0 1\n endloop\nendfacet\n"
+                        "endsolid tet\n");
+    const TriangleMesh m = readStl(file);
+    EXPECT_EQ(m.vertices.size(), 4u);
+    EXPECT_EQ(m.triangles.size(), 4u);
+    EXPECT_NEAR(signedVolume(m), 1.0 / 6.0, 1e-12);
+    Box box;
+    box.length = {1, 1, 1};
+    const VoxelGrid g = voxeliseSurface(file, box, 20);
+    // Cell centres inside x + y + z < 1: the solid fraction approaches 1/6.
+    EXPECT_NEAR(1.0 - g.porosity(), 1.0 / 6.0, 0.03);
+}
+
+TEST(SurfaceVoxeliser, OpenSurfaceIsRefused)
+{
+    TriangleMesh m = sphereMesh({0, 0, 0}, 1, 1);
+    m.triangles.pop_back();
+    EXPECT_THAT(errorOf(m), HasSubstr("open"));
+    Box box;
+    box.length = {2, 2, 2};
+    EXPECT_THROW(voxeliseSurface(m, box, 8), InputError);
+}
+
+TEST(SurfaceVoxeliser, FlippedTriangleIsRefused)
+{
+    TriangleMesh m = sphereMesh({0, 0, 0}, 1, 1);
+    std::swap(m.triangles[3][0], m.triangles[3][1]);
+    EXPECT_THAT(errorOf(m), HasSubstr("oriented"));
+}
+
+TEST(SurfaceVoxeliser, SelfIntersectingSurfaceIsRefused)
+{
+    TriangleMesh m = sphereMesh({0, 0, 0}, 1, 2);
+    appendMesh(m, sphereMesh({1.2, 0, 0}, 1, 2)); // two overlapping closed spheres
+    EXPECT_THAT(errorOf(m), HasSubstr("intersects itself"));
+    // Two disjoint closed spheres are a valid solid.
+    TriangleMesh ok = sphereMesh({0, 0, 0}, 1, 2);
+    appendMesh(ok, sphereMesh({2.5, 0, 0}, 1, 2));
+    EXPECT_EQ(errorOf(ok), "");
+}

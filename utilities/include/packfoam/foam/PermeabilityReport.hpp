@@ -1,0 +1,130 @@
+// permeabilityReport: gathers the permeability.json files of several runs (LBM, simpleFoam,
+// pore network) into report.md, report.json and gnuplot plots of error against wall time and
+// k against resolution; references from Zick & Homsy (1982) or Kozeny–Carman, Richardson
+// extrapolation and the grid convergence index after Celik et al. (2008).
+#pragma once
+
+#include "packfoam/core/Json.hpp"
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace packfoam {
+class Dictionary;
+struct Packing;
+}
+
+namespace packfoam::foam {
+
+/// The value a run is compared with, and where it comes from.
+struct ReferenceValue {
+    double permeability = 0; ///< [m^2]
+    std::string source;      ///< "Zick & Homsy (1982), c = 0.216", ...
+};
+
+/// One line of `results` in reportDict: a path (may hold `*` in any component) and an
+/// optional reference of its own (the paper's value for that case).
+struct ReportInput {
+    std::string pattern;
+    std::optional<ReferenceValue> reference;
+};
+
+/// system/reportDict, resolved against the case folder.
+///   title      "text";                       // optional heading
+///   results    ( "a/postProcessing/lbmPermeability/permeability.json"
+///                ( "b/postProcessing/lbmPermeability/permeability.json" 5.2e-10 ) );
+///   reference  { type value|zickHomsy|kozenyCarman; value 1e-10; source "..."; packing "constant/packing.csv"; }
+///   plots      true;                          // run gnuplot (default true)
+///   output     "postProcessing/permeabilityReport"; // relative to the case
+///   maxError   0.1;     // optional: fail (after writing) when a converged run is further off its reference
+///   requireAll false;   // fail (after writing) when a case is missing, unconverged or blocked
+struct ReportSettings {
+    std::string title = "Permeability report";
+    std::filesystem::path caseDir = ".";
+    std::vector<ReportInput> inputs;
+    std::optional<ReferenceValue> reference;
+    bool plots = true;
+    std::filesystem::path outputDir; ///< absolute or relative to the working folder
+    std::optional<double> maxError;  ///< relative; checked on usable rows with a reference
+    bool requireAll = false;
+};
+
+/// One row of the table: a run read from its permeability.json, or a missing one.
+struct ReportRow {
+    std::string name;    ///< the case folder, relative to the report's case
+    std::string series;  ///< "lbm TRT", "lbm BGK float", "openfoam-simpleFoam", ...
+    std::filesystem::path file;
+    bool missing = false;      ///< no permeability.json where one was expected
+    bool converged = false;
+    bool percolating = true;
+    std::optional<double> resolution; ///< LBM cells along the longest edge, or the mesh background
+    std::optional<double> cells;
+    std::optional<double> steps;      ///< LBM steps or simpleFoam iterations
+    std::optional<double> wallTime;   ///< [s]
+    std::optional<double> permeability; ///< [m^2]
+    std::optional<double> porosity;
+    std::optional<ReferenceValue> reference; ///< the row's own or the report's reference
+    std::string note;
+
+    /// (k − k_ref)/k_ref when both are known.
+    std::optional<double> relativeError() const;
+    /// Counted in plots and extrapolations: present, converged, percolating, with k.
+    bool usable() const { return !missing && converged && percolating && permeability.has_value(); }
+};
+
+/// Richardson extrapolation of one series from its three finest usable resolutions.
+struct GridConvergence {
+    std::string series;
+    double order = 0;           ///< observed order p (Celik et al. 2008, eq. 4)
+    double extrapolated = 0;    ///< k_ext [m^2]
+    double gci = 0;             ///< fine-grid convergence index, relative
+    bool oscillatory = false;   ///< the differences change sign
+    std::vector<double> resolutions; ///< finest first
+};
+
+/// Reads reportDict (see ReportSettings); paths are relative to caseDir. Throws InputError.
+ReportSettings readReportSettings(const Dictionary& dict, const std::filesystem::path& caseDir);
+
+/// Zick & Homsy (1982) drag K(c) for a simple cubic array: their Table 2 for c ≥ 0.125,
+/// interpolated linearly in ln K, and the Sangani–Acrivos (1982) dilute series below.
+double zickHomsyDrag(double solidFraction);
+
+/// k of a simple cubic array of spheres of radius a at solid fraction c: k = 2a²/(9 c K(c)).
+double simpleCubicPermeability(double radius, double solidFraction);
+
+/// Kozeny–Carman: k = ε³ d² / (180 (1 − ε)²), d the Sauter mean diameter.
+double kozenyCarmanPermeability(double porosity, double sauterDiameter);
+
+/// The reference of a packing: `zickHomsy` needs one sphere in a fully periodic box;
+/// `kozenyCarman` uses its porosity and Sauter mean diameter. Throws InputError otherwise.
+ReferenceValue referenceFromPacking(const std::string& type, const Packing& packing);
+
+/// Expands `pattern` (relative to caseDir; `*` and `?` inside components) to the files it names.
+std::vector<std::filesystem::path> expandPattern(const std::filesystem::path& caseDir, const std::string& pattern);
+
+/// The row of one permeability.json (already read); name is the case label.
+ReportRow rowFromJson(const Json& j, const std::string& name, const std::filesystem::path& file);
+
+/// Every row: matched files in order, a missing row for each pattern that matches nothing.
+std::vector<ReportRow> collectRows(const ReportSettings& settings);
+
+/// Grid convergence of each series with three or more usable resolutions.
+std::vector<GridConvergence> computeGridConvergence(const std::vector<ReportRow>& rows);
+
+/// report.md text: the table, the grid convergence, the plots' file names (those that exist).
+std::string formatReportMarkdown(const ReportSettings& settings, const std::vector<ReportRow>& rows,
+                                 const std::vector<GridConvergence>& convergence,
+                                 const std::vector<std::string>& plots);
+
+/// Writes the data files and gnuplot scripts into dir and runs gnuplot (when on PATH).
+/// Returns the PNG file names made; a missing gnuplot gives a warning, not an error.
+std::vector<std::string> writePlots(const std::filesystem::path& dir, const std::vector<ReportRow>& rows,
+                                    const std::optional<ReferenceValue>& reference, bool runGnuplot);
+
+/// The whole app: collect, extrapolate, plot, write report.md and report.json. Returns report.json's
+/// content. Then throws NumericalError when maxError or requireAll is violated (the report stays written).
+Json writePermeabilityReport(const ReportSettings& settings);
+
+} // namespace packfoam::foam
