@@ -244,7 +244,9 @@ Json permeabilityJson(const PermeabilityResult& r, const LbmSettings& s)
     j["Re"] = r.reynolds;
     j["Mach"] = r.lattice.mach;
     j["latticePermeability"] = r.lattice.latticePermeability;
-    j["relativeChange"] = r.lattice.relativeChange;
+    // Not known before the second check (a run stopped at its first one).
+    if (std::isfinite(r.lattice.relativeChange)) j["relativeChange"] = r.lattice.relativeChange;
+    else j["relativeChange"] = nullptr;
     j["tolerance"] = s.solver.tolerance;
     j["fluidNodes"] = r.lattice.fluidNodes;
     j["bytesPerNode"] = r.lattice.bytesPerNode;

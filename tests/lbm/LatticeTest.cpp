@@ -10,6 +10,7 @@
 #include <cmath>
 #include <set>
 
+using namespace packfoam;
 using namespace packfoam::lbm;
 
 namespace {

@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
 #include <csignal>
 #include <filesystem>
@@ -159,7 +160,8 @@ TEST(Permeability, VoxelImageGivesThePackingsHalfwayResult)
 {
     // The packing's own voxels as a .vti image: the same lattice, so the same k with halfway walls.
     setQuiet(true);
-    const std::string common = "sides periodic; drive bodyForce; boundary halfway; tolerance 1e-6; writeFields false;";
+    const std::string common =
+        "sides periodic; drive bodyForce; boundary halfway; latticeForce 1e-6; tolerance 1e-6; writeFields false;";
     const fs::path dir = makeCase("image", "resolution 12; " + common, 3e-4);
     CaseOptions options;
     options.caseDir = dir;
@@ -185,12 +187,16 @@ TEST(Permeability, InterruptedRunCheckpointsAndRestarts)
     CaseOptions options;
     options.caseDir = dir;
     EXPECT_THROW(runLbmPermeability(options, true), IoError); // nothing to restart from yet
-    // SIGINT while it runs (the handler only sets a flag; the loop stops at its next check).
-    std::thread interrupter([] {
-        std::this_thread::sleep_for(std::chrono::milliseconds(300));
-        std::raise(SIGINT);
+    // A stop request while it runs (what the SIGINT handler does): the loop stops at its next check.
+    std::atomic<bool> finished{false};
+    std::jthread interrupter([&] {
+        while (!finished) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(10));
+            requestStop();
+        }
     });
     const RunOutcome first = runLbmPermeability(options);
+    finished = true;
     interrupter.join();
     ASSERT_EQ(first, RunOutcome::Interrupted);
     const Json stopped = readJson(out / "permeability.json");
@@ -213,22 +219,27 @@ TEST(Permeability, InterruptedRunCheckpointsAndRestarts)
     fs::remove_all(dir);
 }
 
-TEST(Permeability, CheckpointOfOtherSettingsIsRefused)
+TEST(Permeability, SigintStopsTheRunAndOtherSettingsRefuseItsCheckpoint)
 {
     setQuiet(true);
-    const fs::path dir = makeCase("refuse", "resolution 12; sides periodic; drive bodyForce; tolerance 1e-12; "
-                                            "checkInterval 10; writeFields false;", 3e-4);
+    const fs::path dir = makeCase("sigint", "resolution 16; sides periodic; drive bodyForce; tolerance 1e-15; "
+                                            "maxSteps 100000; checkInterval 10; writeFields false;", 3e-4);
     CaseOptions options;
     options.caseDir = dir;
-    requestStop();
-    std::thread interrupter([] {
-        std::this_thread::sleep_for(std::chrono::milliseconds(100));
-        requestStop();
+    // Ignored outside the run, so that a signal that comes late cannot end the test program.
+    const auto previous = std::signal(SIGINT, SIG_IGN);
+    std::jthread interrupter([] {
+        std::this_thread::sleep_for(std::chrono::milliseconds(200));
+        std::raise(SIGINT);
     });
     const RunOutcome outcome = runLbmPermeability(options);
     interrupter.join();
+    std::signal(SIGINT, previous);
     ASSERT_EQ(outcome, RunOutcome::Interrupted);
-    writeTextFile(dir / "system/lbmDict", "resolution 12; sides periodic; drive bodyForce; tau 0.8;");
+    const Json j = readJson(dir / "postProcessing/lbmPermeability/permeability.json");
+    EXPECT_FALSE(j["converged"].get<bool>());
+    EXPECT_LT(j["steps"].get<long>(), 100000);
+    writeTextFile(dir / "system/lbmDict", "resolution 16; sides periodic; drive bodyForce; tau 0.8;");
     try {
         runLbmPermeability(options, true);
         FAIL() << "a checkpoint of other settings was accepted";

@@ -142,13 +142,16 @@ double relativeChange(const TimeSeries& series, int window)
 
 double remainingChange(const TimeSeries& series, int window)
 {
+    // The two halves of the last window: the run stops after two windows at the earliest, so
+    // these points lie past the first iterations' overshoot.
     const auto n = series.value.size();
-    const auto w = static_cast<std::size_t>(std::max(window, 1));
+    const auto w = static_cast<std::size_t>(std::max(window / 2, 1));
     if (n <= 2 * w) return std::numeric_limits<double>::infinity();
     const double q0 = series.value[n - 1 - 2 * w], q1 = series.value[n - 1 - w], q2 = series.value[n - 1];
     const double d1 = q1 - q0, d2 = q2 - q1;
     const double scale = std::max(std::abs(q2), std::numeric_limits<double>::min());
-    if (d2 == 0) return 0;
+    // Changes at round-off level (parallel sums) say nothing about a trend: settled.
+    if (std::max(std::abs(d1), std::abs(d2)) <= 1e-10 * scale) return std::max(std::abs(d1), std::abs(d2)) / scale;
     // Geometric tail d2 r / (1 - r), r = d2 / d1 (Aitken's delta-squared); r outside [0, 1) means
     // the changes neither shrink nor keep their sign: no estimate, not converged.
     const double r = d1 == 0 ? 1.0 : d2 / d1;
@@ -241,7 +244,7 @@ Json computeFoamPermeability(const fs::path& caseDir, double wallTime)
     // long after Q has settled, so it is reported but does not decide). Two conditions:
     // the change over the last window is below 100x the stopping tolerance (the stopping test
     // compares the window's mean with the current value; the change over the whole window is
-    // 5-10x that), and the geometric extrapolation of the last two windows puts the converged
+    // 5-10x that), and the geometric extrapolation of the last window's two halves puts the converged
     // flow rate within 1e-3 of the current one (catches a slow drift whose per-window change is
     // small). 1e-3 is far below the discretisation error of any mesh affordable here (>= 0.3 %).
     const int window = info_.value("flowRateWindow", 100);

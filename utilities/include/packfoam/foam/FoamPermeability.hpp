@@ -31,8 +31,8 @@ TimeSeries readFunctionObjectSeries(const std::filesystem::path& caseDir, const 
 double relativeChange(const TimeSeries& series, int window);
 
 /// Relative distance from the last value to the series' limit, by geometric (Aitken)
-/// extrapolation of the changes over the last two windows; +inf when the series is shorter
-/// than two windows or its changes do not shrink monotonically.
+/// extrapolation of the changes over the two halves of the last window; +inf when the series
+/// is shorter than a window or its changes do not shrink monotonically.
 double remainingChange(const TimeSeries& series, int window);
 
 /// k in mesh units: nu * Q * L / (A * dp).
