@@ -28,16 +28,6 @@ using Clock = std::chrono::steady_clock;
 constexpr double maxAutoStlTriangles = 5e6; // ~250 MB of binary STL
 double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-/// Refuses a target above the largest feasible fraction, naming the key and the fix.
-void requireFeasible(const Dictionary& dict, double target, double feasible, const std::string& method,
-                     const std::string& fix)
-{
-    if (target > feasible)
-        dict.fail("volumeFraction", formatNumber(target, 4) + " is above what " + method
-                                        + " reaches for this size law and position density ("
-                                        + formatNumber(feasible, 4) + "); " + fix);
-}
-
 } // namespace
 
 GeneratedPacking generatePacking(const PackSettings& s, const Dictionary& dict)
@@ -64,8 +54,7 @@ GeneratedPacking generatePacking(const PackSettings& s, const Dictionary& dict)
         feasible = maxFeasibleFraction(vg, s.box, s.position);
         generation["maxFeasibleFraction"] = feasible;
         if (s.volumeFraction)
-            requireFeasible(dict, *s.volumeFraction, feasible, "compactFilter",
-                            "use method densify or lower volumeFraction");
+            requireFeasibleFraction(*s.volumeFraction, feasible, dict.where("volumeFraction"), "compactFilter");
     } else {
         generation["method"] = "densify";
         // A uniform position density needs no filter: densify straight to the target. Otherwise
@@ -155,7 +144,7 @@ void packSpheres(const CaseOptions& options)
     info("packSpheres: " + std::to_string(packing.spheres.size()) + " spheres, volume fraction "
          + formatNumber(packing.volumeFraction(), 5)
          + (s.volumeFraction ? " (target " + formatNumber(*s.volumeFraction, 4) + ")" : std::string())
-         + ", " + formatNumber(report["contacts"]["meanCoordination"].get<double>(), 3) + " contacts per sphere, "
+         + ", " + formatNumber(report["contacts"]["meanCoordinationGap5Percent"].get<double>(), 3) + " neighbours per sphere within a 5 % gap, "
          + formatNumber(secondsSince(start), 3) + " s");
     info("packSpheres: wrote constant/packing.{csv,vtp}" + std::string(writeStl ? ", constant/triSurface/packing.stl" : "")
          + (voxels ? ", constant/voxels.vti" : "") + ", postProcessing/packSpheres/report.{json,md}");

@@ -9,6 +9,8 @@
 #include "packfoam/generator/Statistics.hpp"
 
 #include <algorithm>
+#include <array>
+#include <limits>
 #include <cmath>
 #include <numeric>
 #include <sstream>
@@ -115,30 +117,31 @@ Json positionSection(const Packing& p, const PositionDensity& density)
 
 Json contactSection(const Packing& p)
 {
+    // Contacts at three surface-gap thresholds, relative to the pair's summed radii: a packing
+    // stopped as soon as it is overlap-free (densify below jamming) has few exact contacts but
+    // many near ones, and the near ones are what a flow solver sees closed.
+    constexpr std::array<double, 3> gaps{contactGap, 0.01, 0.05};
+    std::array<std::size_t, 3> contacts{};
     std::vector<int> count(p.spheres.size(), 0);
-    std::size_t contacts = 0;
     double minGap = std::numeric_limits<double>::infinity();
     if (p.spheres.size() >= 2) {
-        const double reach = 2 * p.maxRadius() * (1 + contactGap);
-        CellList cells(p.box, reach);
+        CellList cells(p.box, 2 * p.maxRadius() * (1 + gaps.back()));
         cells.build(p.spheres);
         cells.forEachPair([&](std::size_t i, std::size_t j) {
             const double sum = p.spheres[i].radius + p.spheres[j].radius;
-            const double gap = norm(p.box.separation(p.spheres[i].centre, p.spheres[j].centre)) - sum;
-            minGap = std::min(minGap, gap / sum);
-            if (gap < contactGap * sum) {
-                ++contacts;
-                ++count[i];
-                ++count[j];
-            }
+            const double gap = (norm(p.box.separation(p.spheres[i].centre, p.spheres[j].centre)) - sum) / sum;
+            minGap = std::min(minGap, gap);
+            for (std::size_t k = 0; k < gaps.size(); ++k) contacts[k] += gap < gaps[k];
+            if (gap < contactGap) { ++count[i]; ++count[j]; }
         });
     }
-    const double mean = p.spheres.empty() ? 0 : 2.0 * double(contacts) / double(p.spheres.size());
-    int maxCount = 0;
+    const double n = std::max<double>(1, double(p.spheres.size()));
     std::size_t rattlers = 0;
-    for (int c : count) { maxCount = std::max(maxCount, c); rattlers += c == 0; }
+    for (int c : count) rattlers += c == 0;
     Json j{{"definition", "surface gap below 0.1 % of the pair's summed radii"},
-           {"contacts", contacts}, {"meanCoordination", mean}, {"maxCoordination", maxCount},
+           {"contacts", contacts[0]}, {"meanCoordination", 2.0 * double(contacts[0]) / n},
+           {"meanCoordinationGap1Percent", 2.0 * double(contacts[1]) / n},
+           {"meanCoordinationGap5Percent", 2.0 * double(contacts[2]) / n},
            {"spheresWithoutContact", rattlers}};
     if (std::isfinite(minGap)) j["smallestRelativeGap"] = minGap;
     return j;
@@ -183,7 +186,8 @@ std::string reportMarkdown(const Json& r)
     for (const auto& [k, v] : g.items())
         if (k != "method" && (v.is_number() || v.is_boolean())) m << "| " << k << " | " << num(v) << " |\n";
     const Json& c = r["contacts"];
-    m << "| mean coordination number | " << num(c["meanCoordination"], 3) << " (" << c["definition"].get<std::string>() << ") |\n";
+    m << "| mean coordination number (gap < 0.1 % / 1 % / 5 % of the summed radii) | " << num(c["meanCoordination"], 3)
+      << " / " << num(c["meanCoordinationGap1Percent"], 3) << " / " << num(c["meanCoordinationGap5Percent"], 3) << " |\n";
     m << "\n## Sizes\n\n";
     const Json& sz = r["size"];
     m << "Law: `" << sz["law"].dump() << "`\n\n";

@@ -136,5 +136,6 @@ TEST_F(PackSpheresCase, DensifyReachesARandomCloseTargetAndKeepsTheSizeLaw)
     EXPECT_NEAR(p.volumeFraction(), 0.6, sphereVolume(0.15e-3) / p.box.volume());
     const Json r = readJson(dir_ / "postProcessing/packSpheres/report.json");
     EXPECT_GT(r["size"]["byNumber"]["kolmogorovSmirnov"]["pValue"].get<double>(), 1e-3);
-    EXPECT_GT(r["contacts"]["meanCoordination"].get<double>(), 1.0);
+    // Below jamming the spheres need not touch, but a dense pack has many near neighbours.
+    EXPECT_GT(r["contacts"]["meanCoordinationGap5Percent"].get<double>(), 4.0);
 }

@@ -30,7 +30,9 @@ enum class Contacts { raw, shrink, grow };
 ///   contacts       raw | shrink F | grow F   F in [0.9, 1) / (1, 1.1]: radii times F, a model
 ///                                            change of several percent in k; default raw
 ///   buffer         number in [0, 10]         empty inlet/outlet sections, as a fraction of
-///                                            the box edge along the flow; default 0
+///                                            the box edge along the flow; default 0. k is then
+///                                            the packing's: pressures on planes just inside
+///                                            its faces (system/packingFaces)
 ///   sphereRefinement integer in [1, 6]       icosphere level of pores.stl; default from the
 ///                                            finest cell size
 ///   flowRateTolerance number in (0, 1e-2]    relative flow-rate change that ends simpleFoam;
@@ -104,7 +106,8 @@ CaseGeometry caseGeometry(const Packing& packing, const PoreMeshSettings& settin
 
 /// Writes the complete case into caseDir: the template (0.orig, 0, constant, system) from
 /// `templateDir`, constant/triSurface/pores.stl, system/{blockMeshDict, snappyHexMeshDict,
-/// driveSettings, decomposeParDict}, constant/fvOptions for a body force, and
+/// driveSettings, decomposeParDict}, system/packingFaces with buffers, constant/fvOptions for
+/// a body force, and
 /// postProcessing/poreMesh/case.json (what foamPermeability reads). Returns case.json's content.
 Json writePoreMeshCase(const std::filesystem::path& caseDir, const Packing& packing,
                        const PoreMeshSettings& settings, const std::filesystem::path& templateDir,
@@ -150,7 +153,8 @@ struct PoreMeshOptions {
 std::filesystem::path defaultTemplateDir();
 
 /// The poreMesh application: reads the dictionary and packing, writes the case, meshes
-/// with -run, exports with -export, prints a summary.
+/// with -run (on `parallel` ranks), exports with -export, prints a summary. -export without
+/// -run exports the existing mesh and rewrites nothing.
 void poreMesh(const PoreMeshOptions& options);
 
 } // namespace packfoam::foam
