@@ -1,5 +1,6 @@
 // Speed of the D3Q19 AA-pattern kernel (lbm/src/AaKernel.cpp) on a 128^3 random pack, float and
-// double, 1 and 2 threads, next to a STREAM triad (McCalpin 1995) measured in the same run.
+// double, 1 and 2 threads, halfway walls and CLI interpolated walls (Ginzburg & d'Humieres 2003),
+// next to a STREAM triad (McCalpin 1995) measured in the same run.
 // Prints a markdown table for docs/benchmarks.md ("## LBM"). Usage: LbmBench [cells] [steps]
 #include "packfoam/core/Voxeliser.hpp"
 #include "packfoam/lbm/Kernel.hpp"
@@ -90,25 +91,33 @@ int main(int argc, char** argv)
     const VoxelGrid grid = voxelise(pack, cells);
     const auto geometry = LatticeGeometry::fromVoxels(grid, {true, true, true});
     const SparseLattice lattice(geometry);
+    auto cutGeometry = geometry; // the same pack with CLI walls at the exact sphere surfaces
+    cutGeometry.wallCuts = computeWallCuts(pack, geometry, grid.spacing);
+    const SparseLattice cutLattice(cutGeometry);
     std::printf("pack: %zu spheres, %d^3 cells, porosity %.3f, %zu fluid nodes\n\n", pack.spheres.size(), cells,
                 geometry.porosity(), lattice.nodeCount());
     CollisionParameters<double> p;
     p.omegaPlus = 1.0;
     p.omegaMinus = trtOmegaMinus(1.0, 3.0 / 16);
     p.force = {0, 0, 1e-6};
-    std::printf("| threads | STREAM triad GB/s | precision | MLUPS best | MLUPS median | bytes/node | "
-                "effective GB/s (19*2*value) | fraction of triad |\n|---|---|---|---|---|---|---|---|\n");
+    std::printf("%zu wall cuts (%.2f per fluid node)\n\n", cutGeometry.wallCuts.size(),
+                static_cast<double>(cutGeometry.wallCuts.size()) / static_cast<double>(lattice.nodeCount()));
+    std::printf("| threads | STREAM triad GB/s | precision | walls | MLUPS best | MLUPS median | bytes/node | "
+                "effective GB/s (19*2*value) | fraction of triad |\n|---|---|---|---|---|---|---|---|---|\n");
     for (int threads : {1, 2}) {
         omp_set_num_threads(threads);
         const double triad = streamTriad(threads);
-        for (int single = 0; single < 2; ++single) {
-            auto k = single ? makeAaKernel<float>(lattice, p) : makeAaKernel<double>(lattice, p);
-            const auto [best, median] = kernelMlups(k, steps, 5);
-            const double bytes = single ? 4 : 8;
-            const double effective = best * 1e6 * 19 * 2 * bytes * 1e-9;
-            std::printf("| %d | %.1f | %s | %.1f | %.1f | %.0f | %.1f | %.2f |\n", threads, triad,
-                        single ? "float" : "double", best, median, k->bytesPerNode(), effective, effective / triad);
-        }
+        for (int cli = 0; cli < 2; ++cli)
+            for (int single = 0; single < 2; ++single) {
+                const SparseLattice& l = cli ? cutLattice : lattice;
+                auto k = single ? makeAaKernel<float>(l, p) : makeAaKernel<double>(l, p);
+                const auto [best, median] = kernelMlups(k, steps, 5);
+                const double bytes = single ? 4 : 8;
+                const double effective = best * 1e6 * 19 * 2 * bytes * 1e-9;
+                std::printf("| %d | %.1f | %s | %s | %.1f | %.1f | %.0f | %.1f | %.2f |\n", threads, triad,
+                            single ? "float" : "double", cli ? "CLI" : "halfway", best, median, k->bytesPerNode(),
+                            effective, effective / triad);
+            }
     }
     return 0;
 }

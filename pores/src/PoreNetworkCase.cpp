@@ -54,7 +54,7 @@ void runPoreNetwork(const CaseOptions& options)
     k["converged"] = true; // the pressure solve throws unless it converged
     k["percolating"] = net["percolating"];
     k["wallTime"] = wallTime;
-    k["networkTime"] = buildTime;
+    k["geometryTime"] = buildTime; // triangulation and network construction [s]
     k["flowDirection"] = net["flowDirection"];
     k["pores"] = network.pores.size();
     k["throats"] = network.throats.size();

@@ -47,7 +47,7 @@ DenseRun meshAndSolve(const std::string& name, const std::string& poreMeshDict)
     runSimpleFoam(dir, 1);
     r.permeability = computeFoamPermeability(dir);
     std::cout << name << ": " << r.mesh["cells"] << " cells, fluid lost " << formatNumber(100 * r.mesh["lostFraction"].get<double>(), 3)
-              << " %, " << r.mesh["checkMesh"] << ", k " << r.permeability["permeability"] << " m^2, "
+              << " % of the box, " << r.mesh["checkMesh"] << ", k " << r.permeability["permeability"] << " m^2, "
               << r.permeability["iterations"] << " iterations, " << r.permeability["wallTime"] << " s\n";
     fs::remove_all(dir);
     return r;
