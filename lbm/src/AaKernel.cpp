@@ -10,10 +10,12 @@
 #include <sys/mman.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <new>
+#include <utility>
 
 namespace packfoam::lbm {
 
@@ -161,8 +163,9 @@ public:
     double bytesPerNode() const override
     {
         const double links = static_cast<double>(even_.target.size() + odd_.target.size());
+        const double central = static_cast<double>(even_.centralTarget.size() + odd_.centralTarget.size());
         return (static_cast<double>(19 * stride_ * sizeof(R) + 18 * slotStride_ * sizeof(std::int32_t)) +
-                links * (3 * sizeof(std::int32_t) + 5 * sizeof(R))) /
+                links * (3 * sizeof(std::int32_t) + 5 * sizeof(R)) + central * (3 * sizeof(std::int32_t) + sizeof(R))) /
                static_cast<double>(nodes_);
     }
 
@@ -264,13 +267,16 @@ private:
         }
     }
 
-    /// One corrected link per entry: f[target] = a f[target] + b f[upstream] + b2 f[landed] + c,
-    /// where f[target] holds the bounced f*_q(x), f[upstream] f*_q(x - c_q) streamed into x and
-    /// f[landed] f*_o(x) where it went.
+    /// Corrected links of one phase. General entries: f[target] = a f[target] + b f[upstream] +
+    /// b2 f[landed] + c, where f[target] holds the bounced f*_q(x), f[upstream] f*_q(x - c_q)
+    /// streamed into x and f[landed] f*_o(x) where it went. Central (CLI) entries, most of them,
+    /// need one coefficient: f[target] += kappa (f[upstream] - f[landed]).
     struct LinkCorrections {
         std::vector<std::int32_t> target, upstream, landed;
         std::vector<R> a, b, b2, c;
         std::vector<R> scratch;
+        std::vector<std::int32_t> centralTarget, centralUpstream, centralLanded;
+        std::vector<R> kappa;
     };
 
     /// Tables for the two phases: before an even half-step node x reads f_q at q*stride + x and
@@ -285,36 +291,37 @@ private:
             const int q = l.q, o = D3Q19::opposite(q);
             const std::int32_t x = l.node;
             const auto slot = [&](int p) { return s[(p - 1) * ss + x]; };
-            double a = 1, b = 0, b2 = 0, c = 0;
+            const std::array<std::int32_t, 3> evenAt{o * fs + x, q * fs + x, slot(o)}; // target, upstream, landed
+            const std::array<std::int32_t, 3> oddAt{slot(q), slot(o), q * fs + x};
             const double dl = l.link.delta;
-            switch (l.link.kind) {
-            case BoundaryLink::Kind::Pressure:
+            if (l.link.kind == BoundaryLink::Kind::Central) { // Ginzburg & d'Humieres (2003), CLI
+                const double kappa = (1 - 2 * dl) / (1 + 2 * dl);
+                for (auto [t, at] : {std::pair{&even_, evenAt}, std::pair{&odd_, oddAt}}) {
+                    t->centralTarget.push_back(at[0]);
+                    t->centralUpstream.push_back(at[1]);
+                    t->centralLanded.push_back(at[2]);
+                    t->kappa.push_back(static_cast<R>(kappa));
+                }
+                continue;
+            }
+            double a = 1, b = 0, b2 = 0, c = 0;
+            if (l.link.kind == BoundaryLink::Kind::Pressure) {
                 a = -1;
                 c = 2 * D3Q19::w[q] * l.link.rhoDev; // anti-bounce-back, Stokes limit
-                break;
-            case BoundaryLink::Kind::Central:         // Ginzburg & d'Humieres (2003), CLI
-                b = (1 - 2 * dl) / (1 + 2 * dl);
-                b2 = -b;
-                break;
-            case BoundaryLink::Kind::Bouzidi:
-                if (dl < 0.5) {
-                    if (!l.link.upstreamFluid) continue; // halfway is the fallback
-                    a = 2 * dl;                          // Bouzidi et al. (2001), Eq. (5), q < 1/2
-                    b = 1 - 2 * dl;
-                } else {
-                    a = 1 / (2 * dl);                    // Eq. (5), q >= 1/2
-                    b2 = (2 * dl - 1) / (2 * dl);
-                }
-                break;
-            case BoundaryLink::Kind::Halfway: continue;
+            } else if (l.link.kind == BoundaryLink::Kind::Bouzidi && dl < 0.5) {
+                if (!l.link.upstreamFluid) continue; // halfway is the fallback
+                a = 2 * dl;                          // Bouzidi et al. (2001), Eq. (5), q < 1/2
+                b = 1 - 2 * dl;
+            } else if (l.link.kind == BoundaryLink::Kind::Bouzidi) {
+                a = 1 / (2 * dl);                    // Eq. (5), q >= 1/2
+                b2 = (2 * dl - 1) / (2 * dl);
+            } else {
+                continue;
             }
-            even_.target.push_back(o * fs + x);
-            even_.upstream.push_back(q * fs + x);
-            even_.landed.push_back(slot(o));
-            odd_.target.push_back(slot(q));
-            odd_.upstream.push_back(slot(o));
-            odd_.landed.push_back(q * fs + x);
-            for (LinkCorrections* t : {&even_, &odd_}) {
+            for (auto [t, at] : {std::pair{&even_, evenAt}, std::pair{&odd_, oddAt}}) {
+                t->target.push_back(at[0]);
+                t->upstream.push_back(at[1]);
+                t->landed.push_back(at[2]);
                 t->a.push_back(static_cast<R>(a));
                 t->b.push_back(static_cast<R>(b));
                 t->b2.push_back(static_cast<R>(b2));
@@ -325,18 +332,26 @@ private:
         odd_.scratch.resize(odd_.target.size());
     }
 
-    /// Gathers every corrected value first, then writes them: a link's source may be another
-    /// link's target.
+    /// The general entries are gathered first and written last: a Bouzidi link's landed value
+    /// can be another link's target. The sources of central entries come from fluid neighbours
+    /// and are never targets, so those are updated in one pass.
     void correctLinks(LinkCorrections& t)
     {
-        const std::size_t count = t.target.size();
-        if (count == 0) return;
+        const std::size_t count = t.target.size(), central = t.centralTarget.size();
+        if (count + central == 0) return;
         R* __restrict f = f_.data();
         R* __restrict tmp = t.scratch.data();
-#pragma omp parallel if (count >= parallelNodes)
+        const std::int32_t* __restrict ct = t.centralTarget.data();
+        const std::int32_t* __restrict cu = t.centralUpstream.data();
+        const std::int32_t* __restrict cl = t.centralLanded.data();
+        const R* __restrict kappa = t.kappa.data();
+#pragma omp parallel if (count + central >= parallelNodes)
         {
+#pragma omp for schedule(static) nowait
+            for (std::size_t l = 0; l < count; ++l)
+                tmp[l] = t.a[l] * f[t.target[l]] + t.b[l] * f[t.upstream[l]] + t.b2[l] * f[t.landed[l]] + t.c[l];
 #pragma omp for schedule(static)
-            for (std::size_t l = 0; l < count; ++l) tmp[l] = t.a[l] * f[t.target[l]] + t.b[l] * f[t.upstream[l]] + t.b2[l] * f[t.landed[l]] + t.c[l];
+            for (std::size_t l = 0; l < central; ++l) f[ct[l]] += kappa[l] * (f[cu[l]] - f[cl[l]]);
 #pragma omp for schedule(static)
             for (std::size_t l = 0; l < count; ++l) f[t.target[l]] = tmp[l];
         }
