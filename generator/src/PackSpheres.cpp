@@ -88,10 +88,10 @@ GeneratedPacking generatePacking(const PackSettings& s, const Dictionary& dict)
 
     // Algorithm 3: keep spheres with probability ∝ f(x, y, z), size-independently. Without a
     // target, keep as many as the density allows (everything for a uniform density).
-    const double target = s.volumeFraction.value_or(feasible);
-    std::vector<Sphere> kept = s.position.isUniform() && !s.volumeFraction
-        ? std::move(dense)
-        : filterPositions(dense, s.box, s.position, target, rng).spheres;
+    // densify with a uniform density has packed to the target already.
+    const bool filter = !s.position.isUniform() || (s.volumeFraction && s.method == PackMethod::CompactFilter);
+    std::vector<Sphere> kept = filter ? filterPositions(dense, s.box, s.position, s.volumeFraction.value_or(feasible), rng).spheres
+                                      : std::move(dense);
 
     Packing packing;
     packing.box = s.box;

@@ -323,10 +323,15 @@ SizeDistribution SizeDistribution::fromDict(const Dictionary& dict, double scale
 {
     if (!(scale > 0) || !std::isfinite(scale))
         throw InputError(dict.source() + ": scale " + formatNumber(scale) + " must be > 0");
+    const std::string dist = dict.getChoice(
+        "distribution", {"constant", "uniform", "normal", "lognormal", "exponential", "table"});
+    if (dist == "constant") { // equal spheres: `distribution constant; radius r;`
+        const double r = dict.getScalar("radius", Range::positive()) * scale;
+        dict.warnUnused({"distribution", "radius"});
+        return constant(r);
+    }
     auto impl = std::make_unique<Impl>();
     Impl& d = *impl;
-    const std::string dist = dict.getChoice(
-        "distribution", {"uniform", "normal", "lognormal", "exponential", "table"});
     const std::string basisWord = dict.getChoice("basis", {"number", "volume"}, "number");
     d.basis = basisWord == "volume" ? Basis::Volume : Basis::Number;
     const bool volume = d.basis == Basis::Volume;

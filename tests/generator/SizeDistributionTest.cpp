@@ -267,3 +267,15 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"volumeExpFromZero", "distribution exponential; rate 5; basis volume;", "not integrable"},
         BadInput{"volumeTableFromZero", "distribution table; table ((0 1) (0.2 1)); basis volume;", "not integrable"}),
     [](const auto& param) { return std::string(param.param.label); });
+
+TEST(SizeDistributionConstant, EqualSpheresFromTheDictionary)
+{
+    const auto d = Dictionary::parse("radius { distribution constant; radius 0.2; }", "packDict");
+    const auto law = SizeDistribution::fromDict(d.subDict("radius"), 1e-3);
+    Rng rng(1);
+    EXPECT_DOUBLE_EQ(law.sample(rng), 0.2e-3);
+    EXPECT_DOUBLE_EQ(law.meanRadius(), 0.2e-3);
+    EXPECT_EQ(law.name(), "constant");
+    const auto bad = Dictionary::parse("radius { distribution constant; radius -1; }", "packDict");
+    EXPECT_THROW(SizeDistribution::fromDict(bad.subDict("radius"), 1e-3), InputError);
+}

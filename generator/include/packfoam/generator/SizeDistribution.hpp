@@ -20,6 +20,7 @@ public:
     /// Reads the `radius { distribution ...; }` sub-dictionary. Lengths (min, max, mean,
     /// stdDev, median, table radii) are multiplied by `scale`; rate by 1/scale. Every bad
     /// value is an InputError naming file:line and key (negative radius, min > max, ...).
+    ///   constant:    radius                       (equal spheres)
     ///   uniform:     min max
     ///   normal:      mean stdDev [min max]        (min defaults to 0: radii stay positive)
     ///   lognormal:   median gsd | mu sigma [min max]   (mu, sigma of ln r in scaled units)
