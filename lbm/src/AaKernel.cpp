@@ -287,7 +287,10 @@ private:
         const std::int32_t* s = slots_.data();
         const auto fs = static_cast<std::int32_t>(stride_);
         const auto ss = static_cast<std::int64_t>(slotStride_);
-        for (const auto& l : lattice.specialLinks()) {
+        // By direction, then node: each table then walks every population stream in order.
+        auto links = lattice.specialLinks();
+        std::stable_sort(links.begin(), links.end(), [](const auto& u, const auto& v) { return u.q < v.q; });
+        for (const auto& l : links) {
             const int q = l.q, o = D3Q19::opposite(q);
             const std::int32_t x = l.node;
             const auto slot = [&](int p) { return s[(p - 1) * ss + x]; };

@@ -238,7 +238,9 @@ NetworkPermeability networkPermeability(const PoreNetwork& net, int axis)
         else
             unknown[i] = unknowns++;
     }
-    const double lengthFloor = 1e-3 * net.meanSphereRadius;
+    // Pores of nearly flat tetrahedra lie close together without a constriction between them;
+    // a tenth of a sphere radius as the shortest conductance length keeps the system well posed.
+    const double lengthFloor = 0.1 * net.meanSphereRadius;
     std::vector<double> g(net.throats.size());
     double gSum = 0;
     long gCount = 0;

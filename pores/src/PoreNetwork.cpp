@@ -29,11 +29,14 @@ double PoreNetwork::contactNumber() const
 
 namespace {
 
-/// The spheres plus their periodic images within `margin` of the faces of periodic axes.
+/// The spheres plus their periodic images within `margin` of the faces of periodic axes, and
+/// their mirror images within `margin` of walled faces (a wall acts as a symmetry plane, so the
+/// gaps between the spheres and the wall are pores and the hull of the centres has no slivers).
 struct ImagedSpheres {
     std::vector<Sphere> spheres;
-    std::vector<std::array<int, 3>> shift; ///< of each entry, in box lengths; 0 for originals
-    std::vector<int> origin;               ///< index of the original sphere
+    std::vector<std::array<int, 3>> shift; ///< periodic shift of each entry, in box lengths
+    std::vector<char> original;            ///< 1 for the packing's own spheres
+    std::vector<char> mirrored;            ///< 1 for mirror images at a wall
 };
 
 ImagedSpheres withImages(const Packing& packing)
@@ -42,31 +45,38 @@ ImagedSpheres withImages(const Packing& packing)
     const double rMax = packing.maxRadius();
     const double spacing = std::cbrt(box.volume() / static_cast<double>(packing.spheres.size()));
     // Every pore of the box lies in a gap a few sphere spacings across; three spacings or six
-    // radii of images leave its tetrahedra as in the infinite periodic packing.
+    // radii of images leave its tetrahedra as in the infinite (or mirrored) packing.
     std::array<double, 3> margin{};
-    for (int a = 0; a < 3; ++a)
-        margin[a] = box.periodic[a] ? std::min(box.length[a], std::max(6 * rMax, 3 * spacing)) : 0.0;
+    for (int a = 0; a < 3; ++a) margin[a] = std::min(box.length[a], std::max(6 * rMax, 3 * spacing));
     ImagedSpheres out;
     out.spheres.reserve(packing.spheres.size() * 2);
-    for (std::size_t i = 0; i < packing.spheres.size(); ++i) {
-        const Sphere& s0 = packing.spheres[i];
+    for (const Sphere& s0 : packing.spheres) {
         const Vec3 c = box.wrap(s0.centre);
+        // Per axis: -1, 0, +1 = shifted by -L, as is, shifted by +L (periodic) or mirrored at
+        // the lower wall, as is, mirrored at the upper wall (walled).
         for (int sx = -1; sx <= 1; ++sx)
             for (int sy = -1; sy <= 1; ++sy)
                 for (int sz = -1; sz <= 1; ++sz) {
                     const std::array<int, 3> s{sx, sy, sz};
                     Vec3 p = c;
+                    std::array<int, 3> shift{0, 0, 0};
                     bool keep = true;
                     for (int a = 0; a < 3 && keep; ++a) {
                         if (s[a] == 0) continue;
-                        if (!box.periodic[a]) { keep = false; break; }
-                        p[a] += s[a] * box.length[a];
-                        keep = p[a] >= -margin[a] && p[a] <= box.length[a] + margin[a];
+                        const double L = box.length[a];
+                        if (box.periodic[a]) {
+                            p[a] += s[a] * L;
+                            shift[a] = s[a];
+                        } else {
+                            p[a] = s[a] < 0 ? -c[a] : 2 * L - c[a];
+                        }
+                        keep = p[a] >= -margin[a] && p[a] <= L + margin[a];
                     }
                     if (!keep) continue;
                     out.spheres.push_back({p, s0.radius});
-                    out.shift.push_back(s);
-                    out.origin.push_back(static_cast<int>(i));
+                    out.shift.push_back(shift);
+                    out.original.push_back(s == std::array<int, 3>{0, 0, 0});
+                    out.mirrored.push_back(s != shift);
                 }
     }
     return out;
@@ -147,8 +157,9 @@ PoreNetwork buildPoreNetwork(const Packing& packing, const NetworkOptions& optio
     net.porosity = 1.0 - packing.volumeFraction();
 
     const ImagedSpheres all = withImages(packing);
-    if (all.spheres.size() < 4)
-        throw InputError("poreNetwork: the packing has " + std::to_string(all.spheres.size()) +
+    const auto unmirrored = std::count(all.mirrored.begin(), all.mirrored.end(), 0);
+    if (unmirrored < 4)
+        throw InputError("poreNetwork: the packing has " + std::to_string(unmirrored) +
                          " spheres with their periodic images; a pore network needs at least 4 not in one plane.");
     const TetraMesh mesh = regularTriangulation(all.spheres);
     const std::size_t nCells = mesh.cells.size();
@@ -173,7 +184,9 @@ PoreNetwork buildPoreNetwork(const Packing& packing, const NetworkOptions& optio
             if (!box.periodic[a] && (p[a] < 0 || p[a] > box.length[a])) return false;
         return true;
     };
-    const double tol = 1e-6 * net.meanSphereRadius;
+    // Mirror-symmetric and lattice configurations give tangent spheres that coincide only up to
+    // the round-off of nearly degenerate tetrahedra (about 1e-5 radii): merge within 1e-3.
+    const double tol = 1e-3 * net.meanSphereRadius;
     auto nearBox = [&](const Vec3& p) {
         for (int a = 0; a < 3; ++a)
             if (box.periodic[a] && (p[a] < -tol || p[a] >= box.length[a] + tol)) return false;
@@ -227,7 +240,7 @@ PoreNetwork buildPoreNetwork(const Packing& packing, const NetworkOptions& optio
         if (a < 0 || cellShift[c] != std::array<int, 3>{0, 0, 0}) continue;
         for (int i = 0; i < 4; ++i) {
             const int n = mesh.neighbours[c][i];
-            if (n < 0) continue; // the convex hull of a walled axis
+            if (n < 0) continue; // outside the convex hull of all (imaged) spheres
             const int b = cellPore[at(n)];
             const std::array<int, 3> shift = cellShift[at(n)];
             if (b < 0) {
@@ -274,8 +287,9 @@ PoreNetwork buildPoreNetwork(const Packing& packing, const NetworkOptions& optio
         const Sphere& v = all.spheres[static_cast<std::size_t>(e[1])];
         const double gap = norm(u.centre - v.centre) - u.radius - v.radius;
         if (gap > options.contactTolerance * (u.radius + v.radius)) continue;
+        if (all.mirrored[at(e[0])] || all.mirrored[at(e[1])]) continue; // a wall, not a contact
         for (int end : e)
-            if (all.shift[static_cast<std::size_t>(end)] == std::array<int, 3>{0, 0, 0}) ++ends;
+            if (all.original[at(end)]) ++ends;
     }
     net.contacts = ends / 2;
     return net;

@@ -53,10 +53,10 @@ struct NetworkOptions {
 
 /// Builds the network. On periodic axes a layer of images (thick enough for the pores of the
 /// box to be exact) is triangulated with the spheres; pores are those whose centre lies in
-/// [0, L) there, and throats to pores outside are mapped to their periodic originals. On walled
-/// axes the network ends at the convex hull of the centres (the gaps at the walls are not
-/// modelled). Throws InputError for fewer than 4 spheres or no pore at all, NumericalError
-/// when a periodic neighbour has no original (the image layer was too thin).
+/// [0, L) there, and throats to pores outside are mapped to their periodic originals. A walled
+/// face mirrors the spheres near it (a symmetry plane): the gaps at the wall are pores, centred
+/// on or inside the face. Throws InputError for fewer than 4 spheres (with periodic images) or
+/// no pore at all, NumericalError when a periodic neighbour has no original (image layer too thin).
 PoreNetwork buildPoreNetwork(const Packing& packing, const NetworkOptions& options = {});
 
 } // namespace packfoam::pores
