@@ -57,7 +57,6 @@ void solvePermeability(benchmark::State& state)
     }
     state.counters["spheres"] = static_cast<double>(net.spheres);
     state.counters["cgIterations"] = static_cast<double>(k.iterations);
-    state.counters["k"] = k.permeability;
 }
 
 void percolationAndTortuosity(benchmark::State& state)

@@ -17,15 +17,3 @@ target_link_libraries(packfoam_pores
 add_executable(poreNetwork apps/poreNetwork.cpp)
 target_link_libraries(poreNetwork PRIVATE packfoam::pores packfoam_warnings)
 
-# bench/Pore*Bench.cpp are globbed by bench/CMakeLists.txt after this folder is processed; link
-# them to this library once every directory is configured.
-function(packfoam_link_pore_benchmarks)
-  foreach(name PoreNetworkBench)
-    if(TARGET ${name})
-      target_link_libraries(${name} PRIVATE packfoam::pores)
-    endif()
-  endforeach()
-endfunction()
-if(PACKFOAM_BUILD_BENCH)
-  cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL packfoam_link_pore_benchmarks)
-endif()
