@@ -124,7 +124,8 @@ LatticeSolution solveLatticePermeability(const LatticeGeometry& input, const Sol
             const double mlups = static_cast<double>(out.fluidNodes) * (out.steps - firstStep) / stepSeconds * 1e-6;
             std::ostringstream line;
             line << "step " << out.steps << ", k = " << formatNumber(out.latticePermeability, 6)
-                 << " cells^2, relative change " << formatNumber(out.relativeChange, 3) << ", "
+                 << " cells^2, relative change "
+                 << (std::isfinite(out.relativeChange) ? formatNumber(out.relativeChange, 3) : std::string("-")) << ", "
                  << formatNumber(mlups, 4) << " MLUPS";
             // Time left from the geometric decay of the change towards the tolerance, else from maxSteps.
             double stepsLeft = static_cast<double>(s.maxSteps - out.steps);
