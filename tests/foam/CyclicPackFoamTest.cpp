@@ -35,8 +35,9 @@ Json meshAndSolve(const std::string& name, const Packing& packing, const std::st
     if (cyclic) {
         const auto at = check.rfind("Coupled point location match");
         EXPECT_NE(at, std::string::npos) << "checkMesh checked no cyclic pair";
-        if (at != std::string::npos)
+        if (at != std::string::npos) {
             EXPECT_NE(check.substr(at, 120).find(") OK."), std::string::npos) << check.substr(at, 120);
+        }
     }
     runSimpleFoam(dir, 1);
     const Json j = computeFoamPermeability(dir);
