@@ -11,9 +11,18 @@
 using namespace packfoam;
 namespace fs = std::filesystem;
 
+namespace {
+/// A folder of this test's own: ctest runs tests in parallel.
+fs::path testDir()
+{
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    return fs::temp_directory_path() / ("packfoamAtomic_" + std::string(info->test_suite_name()) + "_" + info->name());
+}
+} // namespace
+
 TEST(AtomicFile, AFailedWriteLeavesThePreviousFileAndNoTemporary)
 {
-    const auto dir = fs::temp_directory_path() / "packfoamAtomic" / "sub";
+    const auto dir = testDir() / "sub";
     fs::remove_all(dir.parent_path());
     const auto f = dir / "result.txt";
     writeTextFile(f, "old");
@@ -26,7 +35,8 @@ TEST(AtomicFile, AFailedWriteLeavesThePreviousFileAndNoTemporary)
 
 TEST(Json, RefusesNonFiniteNumbersAndKeepsThePreviousFile)
 {
-    const auto f = fs::temp_directory_path() / "packfoamAtomic" / "k.json";
+    fs::remove_all(testDir());
+    const auto f = testDir() / "k.json";
     writeJson(f, Json{{"permeability", 1e-10}});
     EXPECT_THROW(writeJson(f, Json{{"permeability", std::nan("")}}), NumericalError);
     EXPECT_DOUBLE_EQ(readJson(f)["permeability"].get<double>(), 1e-10);
