@@ -60,8 +60,11 @@ GeneratedPacking generatePacking(const PackSettings& s, const Dictionary& dict)
         // A uniform position density needs no filter: densify straight to the target. Otherwise
         // densify to the fraction the filter needs where f is largest, then filter.
         std::optional<double> denseTarget = s.volumeFraction;
+        // The densified fraction lands within half a sphere of its target: aim one largest
+        // sphere higher so that the filter's target stays feasible.
         if (s.volumeFraction && !s.position.isUniform())
-            denseTarget = *s.volumeFraction * s.box.volume() * s.position.maxPdf();
+            denseTarget = *s.volumeFraction * s.box.volume() * s.position.maxPdf()
+                + sphereVolume(s.radius.maxRadius()) / s.box.volume();
         info("packSpheres: densifying" + (denseTarget ? " to volume fraction " + formatNumber(*denseTarget, 4)
                                                        : std::string(" to jamming")));
         const auto t = Clock::now();
