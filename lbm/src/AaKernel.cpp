@@ -110,21 +110,26 @@ public:
         }
     }
 
+    /// Density deviation and velocity of one node, from its stored populations.
+    void momentsAt(std::size_t node, R& rhoDev, std::array<R, 3>& u) const
+    {
+        std::array<R, 19> d;
+        const R* f = f_.data();
+        #pragma GCC unroll 19
+        for (int q = 0; q < 19; ++q) d[q] = f[q * stride_ + node];
+        computeMoments(d, p_.force, rhoDev, u);
+    }
+
     FlowMoments moments() const override
     {
         double mx = 0, my = 0, mz = 0, sumSpeed = 0, maxSpeed = 0;
         int bad = 0;
-        const R* f = f_.data();
-        const std::size_t n = nodes_, fs = stride_;
-        const auto force = p_.force;
+        const std::size_t n = nodes_;
 #pragma omp parallel for schedule(static) if (n >= parallelNodes) reduction(+ : mx, my, mz, sumSpeed, bad) reduction(max : maxSpeed)
         for (std::size_t node = 0; node < n; ++node) {
-            std::array<R, 19> d;
-            #pragma GCC unroll 19
-            for (int q = 0; q < 19; ++q) d[q] = f[q * fs + node];
             R rhoDev;
             std::array<R, 3> u;
-            computeMoments(d, force, rhoDev, u);
+            momentsAt(node, rhoDev, u);
             const double rho = 1.0 + double(rhoDev);
             mx += rho * double(u[0]);
             my += rho * double(u[1]);
@@ -146,14 +151,10 @@ public:
     {
         velocity.assign(3 * nodes_, 0.0);
         density.assign(nodes_, 0.0);
-        const R* f = f_.data();
         for (std::size_t node = 0; node < nodes_; ++node) {
-            std::array<R, 19> d;
-            #pragma GCC unroll 19
-            for (int q = 0; q < 19; ++q) d[q] = f[q * stride_ + node];
             R rhoDev;
             std::array<R, 3> u;
-            computeMoments(d, p_.force, rhoDev, u);
+            momentsAt(node, rhoDev, u);
             for (int a = 0; a < 3; ++a) velocity[3 * node + a] = u[a];
             density[node] = 1.0 + double(rhoDev);
         }
