@@ -1,8 +1,8 @@
 // The fast kernel: fluid nodes only, the AA pattern in place (Bailey et al. 2009) on one
 // structure-of-arrays buffer with padded strides, OpenMP, and populations stored as f_i - w_i
 // so that float keeps its digits at Stokes-flow forcing (Lehmann et al. 2022, FluidX3D).
-// Interpolated bounce-back (Bouzidi et al. 2001; Ginzburg & d'Humieres 2003) and density planes are a correction of the
-// bounced values after each half-step, from the locations the AA pattern left them in.
+// Interpolated bounce-back (Bouzidi et al. 2001; Ginzburg & d'Humieres 2003) and density planes close
+// a node's bounced populations inside its own collision, from values the node keeps.
 #include "packfoam/lbm/Kernel.hpp"
 
 #include "packfoam/core/Error.hpp"
@@ -80,44 +80,36 @@ public:
             #pragma GCC unroll 19
             for (int q = 0; q < 18; ++q) s[q * ss + node] = slots[q * ss + node];
         }
-        buildLinkCorrections(lattice);
+        buildLinks(lattice);
     }
 
     std::vector<double> state() const override
     {
         std::vector<double> out(19 * nodes_);
-        for (int q = 0; q < 19; ++q)
-            for (std::size_t node = 0; node < nodes_; ++node) out[q * nodes_ + node] = f_.data()[q * stride_ + node];
+        forEachBlock([&](std::size_t begin, std::size_t width, const R (&d)[19][block]) {
+            for (int q = 0; q < 19; ++q)
+                for (std::size_t l = 0; l < width; ++l) out[q * nodes_ + begin + l] = d[q][l];
+        });
         return out;
     }
 
+    /// The state holds streamed, already closed populations: no link is pending.
     void setState(const std::vector<double>& state) override
     {
         checkStateSize(state, nodes_);
         for (int q = 0; q < 19; ++q)
             for (std::size_t node = 0; node < nodes_; ++node)
                 f_.data()[q * stride_ + node] = static_cast<R>(state[q * nodes_ + node]);
+        pending_ = false;
     }
 
     void advance(long steps) override
     {
         steps += steps % 2;
         for (long s = 0; s < steps; s += 2) {
-            evenStep();
-            correctLinks(odd_);
-            oddStep();
-            correctLinks(even_);
+            halfStep<false>();
+            halfStep<true>();
         }
-    }
-
-    /// Density deviation and velocity of one node, from its stored populations.
-    void momentsAt(std::size_t node, R& rhoDev, std::array<R, 3>& u) const
-    {
-        std::array<R, 19> d;
-        const R* f = f_.data();
-        #pragma GCC unroll 19
-        for (int q = 0; q < 19; ++q) d[q] = f[q * stride_ + node];
-        computeMoments(d, p_.force, rhoDev, u);
     }
 
     FlowMoments moments() const override
@@ -125,19 +117,24 @@ public:
         double mx = 0, my = 0, mz = 0, sumSpeed = 0, maxSpeed = 0;
         int bad = 0;
         const std::size_t n = nodes_;
+        const std::size_t blocks = (n + block - 1) / block;
 #pragma omp parallel for schedule(static) if (n >= parallelNodes) reduction(+ : mx, my, mz, sumSpeed, bad) reduction(max : maxSpeed)
-        for (std::size_t node = 0; node < n; ++node) {
-            R rhoDev;
-            std::array<R, 3> u;
-            momentsAt(node, rhoDev, u);
-            const double rho = 1.0 + double(rhoDev);
-            mx += rho * double(u[0]);
-            my += rho * double(u[1]);
-            mz += rho * double(u[2]);
-            const double speed = std::sqrt(double(u[0]) * u[0] + double(u[1]) * u[1] + double(u[2]) * u[2]);
-            sumSpeed += speed;
-            maxSpeed = std::max(maxSpeed, speed);
-            if (!std::isfinite(speed) || !std::isfinite(double(rhoDev))) bad += 1;
+        for (std::size_t b = 0; b < blocks; ++b) {
+            R d[19][block];
+            const std::size_t width = closedBlock(b, d);
+            for (std::size_t l = 0; l < width; ++l) {
+                R rhoDev;
+                std::array<R, 3> u;
+                momentsOfLane(d, l, rhoDev, u);
+                const double rho = 1.0 + double(rhoDev);
+                mx += rho * double(u[0]);
+                my += rho * double(u[1]);
+                mz += rho * double(u[2]);
+                const double speed = std::sqrt(double(u[0]) * u[0] + double(u[1]) * u[1] + double(u[2]) * u[2]);
+                sumSpeed += speed;
+                maxSpeed = std::max(maxSpeed, speed);
+                if (!std::isfinite(speed) || !std::isfinite(double(rhoDev))) bad += 1;
+            }
         }
         FlowMoments m;
         m.momentum = {mx, my, mz};
@@ -151,165 +148,76 @@ public:
     {
         velocity.assign(3 * nodes_, 0.0);
         density.assign(nodes_, 0.0);
-        for (std::size_t node = 0; node < nodes_; ++node) {
-            R rhoDev;
-            std::array<R, 3> u;
-            momentsAt(node, rhoDev, u);
-            for (int a = 0; a < 3; ++a) velocity[3 * node + a] = u[a];
-            density[node] = 1.0 + double(rhoDev);
-        }
+        forEachBlock([&](std::size_t begin, std::size_t width, const R (&d)[19][block]) {
+            for (std::size_t l = 0; l < width; ++l) {
+                R rhoDev;
+                std::array<R, 3> u;
+                momentsOfLane(d, l, rhoDev, u);
+                for (int a = 0; a < 3; ++a) velocity[3 * (begin + l) + a] = u[a];
+                density[begin + l] = 1.0 + double(rhoDev);
+            }
+        });
     }
 
     std::size_t nodeCount() const override { return nodes_; }
     double bytesPerNode() const override
     {
-        const double links = static_cast<double>(even_.target.size() + odd_.target.size());
-        const double central = static_cast<double>(even_.centralTarget.size() + odd_.centralTarget.size());
+        const auto central = static_cast<double>(central_.to.size());
+        const auto general = static_cast<double>(general_.to.size());
         return (static_cast<double>(19 * stride_ * sizeof(R) + 18 * slotStride_ * sizeof(std::int32_t)) +
-                links * (3 * sizeof(std::int32_t) + 5 * sizeof(R)) + central * (3 * sizeof(std::int32_t) + sizeof(R))) /
+                central * (2 * sizeof(std::uint16_t) + 2 * sizeof(R)) +
+                general * (2 * sizeof(std::uint16_t) + 5 * sizeof(R)) +
+                static_cast<double>(2 * central_.blockStart.size() * sizeof(std::uint32_t))) /
                static_cast<double>(nodes_);
     }
 
 private:
-    /// Even half-step: read f_q at x, collide, write f*_q into slot opposite(q) of x (contiguous).
-    /// Blocks of nodes: one software prefetch per stream and block, then a SIMD loop over the block.
-    void evenStep()
-    {
-        R* __restrict f = f_.data();
-        const std::size_t n = nodes_, fs = stride_;
-        const CollisionParameters<R> p = p_;
-        const std::size_t blocks = (n + block - 1) / block;
-#pragma omp parallel for schedule(static) if (n >= parallelNodes)
-        for (std::size_t b = 0; b < blocks; ++b) {
-            const std::size_t begin = b * block, end = std::min(n, begin + block);
-            if (begin + ahead < n) {
-                #pragma GCC unroll 19
-                for (int q = 0; q < 19; ++q) __builtin_prefetch(&f[q * fs + begin + ahead], 1);
-            }
-            if (end - begin == block) { // full block: lanes across nodes (SIMD)
-                R d[19][block];
-                #pragma GCC unroll 19
-                for (int q = 0; q < 19; ++q)
-#pragma omp simd
-                    for (std::size_t l = 0; l < block; ++l) d[q][l] = f[q * fs + begin + l];
-                collideTrtLanes<R, static_cast<int>(block)>(d, p);
-                #pragma GCC unroll 19
-                for (int q = 0; q < 19; ++q)
-#pragma omp simd
-                    for (std::size_t l = 0; l < block; ++l) f[D3Q19::opposite(q) * fs + begin + l] = d[q][l];
-                continue;
-            }
-            for (std::size_t node = begin; node < end; ++node) {
-                std::array<R, 19> d;
-                #pragma GCC unroll 19
-                for (int q = 0; q < 19; ++q) d[q] = f[q * fs + node];
-                collideTrt(d, p);
-                #pragma GCC unroll 19
-                for (int q = 0; q < 19; ++q) f[D3Q19::opposite(q) * fs + node] = d[q];
-            }
-        }
-    }
+    static constexpr std::size_t block = 64 / sizeof(R) * 2;  ///< nodes per SIMD/prefetch block (two lines)
+    static constexpr std::size_t ahead = 2048 / sizeof(R);    ///< prefetch distance: 2 KiB per stream
 
-    /// Odd half-step: gather f_q from the slot that opposite(q) of x writes to (the neighbour
-    /// x - c_q's even-step output, or x's own bounced value), collide, scatter f*_q to the slot
-    /// of q. Each node reads and writes the same 19 locations, so nodes never race.
-    void oddStep()
-    {
-        R* __restrict f = f_.data();
-        const std::int32_t* __restrict s = slots_.data();
-        const std::size_t n = nodes_, ss = slotStride_;
-        const CollisionParameters<R> p = p_;
-        const std::size_t blocks = (n + block - 1) / block;
-#pragma omp parallel for schedule(static) if (n >= parallelNodes)
-        for (std::size_t b = 0; b < blocks; ++b) {
-            const std::size_t begin = b * block, end = std::min(n, begin + block);
-            // Software prefetch ahead on every stream: the slot lists, and the populations
-            // that the nodes `ahead` places further on will gather.
-            if (begin + 2 * ahead < n) {
-                #pragma GCC unroll 19
-                for (int q = 1; q < 19; ++q) {
-                    __builtin_prefetch(&s[(q - 1) * ss + begin + 2 * ahead]);
-                    __builtin_prefetch(&f[s[(q - 1) * ss + begin + ahead]], 1);
-                }
-            }
-            if (end - begin == block) { // full block: gathers and scatters across nodes (SIMD)
-                R d[19][block];
-#pragma omp simd
-                for (std::size_t l = 0; l < block; ++l) d[0][l] = f[begin + l];
-                #pragma GCC unroll 19
-                for (int q = 1; q < 19; ++q) {
-                    const std::int32_t* from = &s[(D3Q19::opposite(q) - 1) * ss + begin];
-#pragma omp simd
-                    for (std::size_t l = 0; l < block; ++l) d[q][l] = f[from[l]];
-                }
-                collideTrtLanes<R, static_cast<int>(block)>(d, p);
-#pragma omp simd
-                for (std::size_t l = 0; l < block; ++l) f[begin + l] = d[0][l];
-                #pragma GCC unroll 19
-                for (int q = 1; q < 19; ++q) {
-                    const std::int32_t* to = &s[(q - 1) * ss + begin];
-#pragma omp simd
-                    for (std::size_t l = 0; l < block; ++l) f[to[l]] = d[q][l];
-                }
-                continue;
-            }
-            for (std::size_t node = begin; node < end; ++node) {
-                std::array<std::int32_t, 19> slot;
-                slot[0] = static_cast<std::int32_t>(node);
-                #pragma GCC unroll 19
-                for (int q = 1; q < 19; ++q) slot[q] = s[(q - 1) * ss + node];
-                std::array<R, 19> d;
-                #pragma GCC unroll 19
-                for (int q = 0; q < 19; ++q) d[q] = f[slot[D3Q19::opposite(q)]];
-                collideTrt(d, p);
-                #pragma GCC unroll 19
-                for (int q = 0; q < 19; ++q) f[slot[q]] = d[q];
-            }
-        }
-    }
+    /// Every link closed by anything but halfway bounce-back, in node order, one closure rule:
+    /// f_o(x) <- a f_o(x) + b f_q(x) + b2 f*_o(x) + c before x collides, where f_o(x) is the
+    /// bounced f*_q(x), f_q(x) the population streamed in from x - c_q, and f*_o(x) the value x
+    /// sent the other way at its previous collision, kept in `saved` (so the closure reads only
+    /// what belongs to x and fuses into the collision: no separate pass over scattered memory).
+    /// CLI links, most of them, have a = 1, b = -b2 = kappa, c = 0 and keep only kappa (in b):
+    /// the links cost memory traffic, so the common case carries one coefficient.
+    struct LinkTable {
+        std::vector<std::uint32_t> blockStart; ///< links of block k: [blockStart[k], blockStart[k+1])
+        std::vector<std::uint16_t> to;         ///< o * block + lane of x: the closed population in the block
+        std::vector<std::uint16_t> from;       ///< q * block + lane of x: the population streamed in from x - c_q
+        std::vector<R> a, b, b2, c;            ///< central table: b = kappa only
+        std::vector<R> saved;                  ///< f*_o(x) of the last collision
 
-    /// Corrected links of one phase. General entries: f[target] = a f[target] + b f[upstream] +
-    /// b2 f[landed] + c, where f[target] holds the bounced f*_q(x), f[upstream] f*_q(x - c_q)
-    /// streamed into x and f[landed] f*_o(x) where it went. Central (CLI) entries, most of them,
-    /// need one coefficient: f[target] += kappa (f[upstream] - f[landed]).
-    struct LinkCorrections {
-        std::vector<std::int32_t> target, upstream, landed;
-        std::vector<R> a, b, b2, c;
-        std::vector<R> scratch;
-        std::vector<std::int32_t> centralTarget, centralUpstream, centralLanded;
-        std::vector<R> kappa;
+        void add(std::size_t node, int q)
+        {
+            blockStart[node / block + 1] += 1;
+            const std::size_t lane = node % block;
+            to.push_back(static_cast<std::uint16_t>(static_cast<std::size_t>(D3Q19::opposite(q)) * block + lane));
+            from.push_back(static_cast<std::uint16_t>(static_cast<std::size_t>(q) * block + lane));
+        }
+        void finish()
+        {
+            for (std::size_t k = 0; k + 1 < blockStart.size(); ++k) blockStart[k + 1] += blockStart[k];
+            saved.assign(to.size(), R(0));
+        }
     };
 
-    /// Tables for the two phases: before an even half-step node x reads f_q at q*stride + x and
-    /// its f*_q has landed at slot q of x; before an odd one x reads f_q at slot opposite(q) of x
-    /// and its f*_q has landed at opposite(q)*stride + x.
-    void buildLinkCorrections(const SparseLattice& lattice)
+    void buildLinks(const SparseLattice& lattice)
     {
-        const std::int32_t* s = slots_.data();
-        const auto fs = static_cast<std::int32_t>(stride_);
-        const auto ss = static_cast<std::int64_t>(slotStride_);
-        // By direction, then node: each table then walks every population stream in order.
-        auto links = lattice.specialLinks();
-        std::stable_sort(links.begin(), links.end(), [](const auto& u, const auto& v) { return u.q < v.q; });
-        for (const auto& l : links) {
-            const int q = l.q, o = D3Q19::opposite(q);
-            const std::int32_t x = l.node;
-            const auto slot = [&](int p) { return s[(p - 1) * ss + x]; };
-            const std::array<std::int32_t, 3> evenAt{o * fs + x, q * fs + x, slot(o)}; // target, upstream, landed
-            const std::array<std::int32_t, 3> oddAt{slot(q), slot(o), q * fs + x};
+        const std::size_t blocks = (nodes_ + block - 1) / block;
+        central_.blockStart.assign(blocks + 1, 0);
+        general_.blockStart.assign(blocks + 1, 0);
+        for (const auto& l : lattice.specialLinks()) { // node order
+            const int q = l.q;
             const double dl = l.link.delta;
-            if (l.link.kind == BoundaryLink::Kind::Central) { // Ginzburg & d'Humieres (2003), CLI
-                const double kappa = (1 - 2 * dl) / (1 + 2 * dl);
-                for (auto [t, at] : {std::pair{&even_, evenAt}, std::pair{&odd_, oddAt}}) {
-                    t->centralTarget.push_back(at[0]);
-                    t->centralUpstream.push_back(at[1]);
-                    t->centralLanded.push_back(at[2]);
-                    t->kappa.push_back(static_cast<R>(kappa));
-                }
-                continue;
-            }
+            const auto node = static_cast<std::size_t>(l.node);
             double a = 1, b = 0, b2 = 0, c = 0;
-            if (l.link.kind == BoundaryLink::Kind::Pressure) {
+            if (l.link.kind == BoundaryLink::Kind::Central) { // Ginzburg & d'Humieres (2003), CLI
+                central_.add(node, q);
+                central_.b.push_back(static_cast<R>((1 - 2 * dl) / (1 + 2 * dl)));
+                continue;
+            } else if (l.link.kind == BoundaryLink::Kind::Pressure) {
                 a = -1;
                 c = 2 * D3Q19::w[q] * l.link.rhoDev; // anti-bounce-back, Stokes limit
             } else if (l.link.kind == BoundaryLink::Kind::Bouzidi && dl < 0.5) {
@@ -322,47 +230,197 @@ private:
             } else {
                 continue;
             }
-            for (auto [t, at] : {std::pair{&even_, evenAt}, std::pair{&odd_, oddAt}}) {
-                t->target.push_back(at[0]);
-                t->upstream.push_back(at[1]);
-                t->landed.push_back(at[2]);
-                t->a.push_back(static_cast<R>(a));
-                t->b.push_back(static_cast<R>(b));
-                t->b2.push_back(static_cast<R>(b2));
-                t->c.push_back(static_cast<R>(c));
+            general_.add(node, q);
+            general_.a.push_back(static_cast<R>(a));
+            general_.b.push_back(static_cast<R>(b));
+            general_.b2.push_back(static_cast<R>(b2));
+            general_.c.push_back(static_cast<R>(c));
+        }
+        central_.finish();
+        general_.finish();
+        checkLinkSources();
+    }
+
+    /// A link that reads f_q(x) must read what streamed in from x - c_q, not a population that
+    /// another link of x closes (b != 0 only where x - c_q is fluid, so this holds by construction),
+    /// and no population is closed twice.
+    void checkLinkSources() const
+    {
+        const std::size_t blocks = central_.blockStart.size() - 1;
+        for (std::size_t k = 0; k < blocks; ++k) {
+            std::vector<std::uint16_t> targets, sources;
+            for (const LinkTable* t : {&central_, &general_})
+                for (std::uint32_t i = t->blockStart[k]; i < t->blockStart[k + 1]; ++i) {
+                    targets.push_back(t->to[i]);
+                    if (t->b[i] != R(0)) sources.push_back(t->from[i]);
+                }
+            std::sort(targets.begin(), targets.end());
+            const bool twice = std::adjacent_find(targets.begin(), targets.end()) != targets.end();
+            const bool crossed = std::any_of(sources.begin(), sources.end(), [&](std::uint16_t v) {
+                return std::binary_search(targets.begin(), targets.end(), v);
+            });
+            if (twice || crossed)
+                throw NumericalError("lattice: an interpolated link reads or closes a population that another "
+                                     "link of the same node closes; the wall cuts are inconsistent.");
+        }
+    }
+
+    /// Closes the pending links of block k on its gathered populations (before collision).
+    /// The targets within a block are distinct and never a source, so the loops are SIMD.
+    void closeLinks(std::size_t k, R (&d)[19][block]) const
+    {
+        if (!pending_) return;
+        R* __restrict dd = &d[0][0];
+        {
+            const LinkTable& t = central_;
+            const std::uint16_t *__restrict to = t.to.data(), *__restrict from = t.from.data();
+            const R *__restrict kappa = t.b.data(), *__restrict saved = t.saved.data();
+            const std::uint32_t end = t.blockStart[k + 1];
+#pragma omp simd
+            for (std::uint32_t i = t.blockStart[k]; i < end; ++i) dd[to[i]] += kappa[i] * (dd[from[i]] - saved[i]);
+        }
+        const LinkTable& t = general_;
+        const std::uint16_t *__restrict to = t.to.data(), *__restrict from = t.from.data();
+        const R *__restrict a = t.a.data(), *__restrict b = t.b.data(), *__restrict b2 = t.b2.data(),
+                *__restrict c = t.c.data(), *__restrict saved = t.saved.data();
+        const std::uint32_t end = t.blockStart[k + 1];
+#pragma omp simd
+        for (std::uint32_t i = t.blockStart[k]; i < end; ++i)
+            dd[to[i]] = a[i] * dd[to[i]] + b[i] * dd[from[i]] + b2[i] * saved[i] + c[i];
+    }
+
+    /// Keeps f*_o(x) of every link of block k (after collision).
+    void saveLinks(std::size_t k, const R (&d)[19][block])
+    {
+        const R* __restrict dd = &d[0][0];
+        for (LinkTable* t : {&central_, &general_}) {
+            const std::uint16_t* __restrict to = t->to.data();
+            R* __restrict saved = t->saved.data();
+            const std::uint32_t end = t->blockStart[k + 1];
+#pragma omp simd
+            for (std::uint32_t i = t->blockStart[k]; i < end; ++i) saved[i] = dd[to[i]];
+        }
+    }
+
+    /// The closed streamed populations of block k as they stand between steps (the even
+    /// layout: f_q of node x at q*stride + x); returns the number of nodes in the block.
+    std::size_t closedBlock(std::size_t k, R (&d)[19][block]) const
+    {
+        const R* f = f_.data();
+        const std::size_t begin = k * block, width = std::min(nodes_ - begin, block);
+        for (int q = 0; q < 19; ++q)
+            for (std::size_t l = 0; l < block; ++l) d[q][l] = l < width ? f[q * stride_ + begin + l] : R(0);
+        closeLinks(k, d);
+        return width;
+    }
+
+    template <class Visit>
+    void forEachBlock(Visit&& visit) const
+    {
+        const std::size_t blocks = (nodes_ + block - 1) / block;
+        for (std::size_t k = 0; k < blocks; ++k) {
+            R d[19][block];
+            const std::size_t width = closedBlock(k, d);
+            visit(k * block, width, d);
+        }
+    }
+
+    void momentsOfLane(const R (&d)[19][block], std::size_t l, R& rhoDev, std::array<R, 3>& u) const
+    {
+        std::array<R, 19> node;
+        for (int q = 0; q < 19; ++q) node[q] = d[q][l];
+        computeMoments(node, p_.force, rhoDev, u);
+    }
+
+    /// One half-step over blocks of nodes. Even (Odd = false): read f_q at x, collide, write
+    /// f*_q into slot opposite(q) of x (contiguous). Odd: gather f_q from the slot that
+    /// opposite(q) of x writes to (the neighbour x - c_q's even-step output, or x's own bounced
+    /// value), collide, scatter f*_q to the slot of q; each node reads and writes the same 19
+    /// locations, so nodes never race. One software prefetch per stream and block, a SIMD
+    /// loop over the block's nodes, the block's links closed before and kept after collision.
+    template <bool Odd>
+    void halfStep()
+    {
+        R* __restrict f = f_.data();
+        const std::int32_t* __restrict s = slots_.data();
+        const std::size_t n = nodes_, fs = stride_, ss = slotStride_;
+        const CollisionParameters<R> p = p_;
+        const std::size_t blocks = (n + block - 1) / block;
+#pragma omp parallel for schedule(static) if (n >= parallelNodes)
+        for (std::size_t k = 0; k < blocks; ++k) {
+            const std::size_t begin = k * block, width = std::min(n - begin, block);
+            if constexpr (Odd) {
+                // The slot lists, and the populations that the nodes `ahead` further on gather.
+                if (begin + 2 * ahead < n) {
+                    #pragma GCC unroll 19
+                    for (int q = 1; q < 19; ++q) {
+                        __builtin_prefetch(&s[(q - 1) * ss + begin + 2 * ahead]);
+                        __builtin_prefetch(&f[s[(q - 1) * ss + begin + ahead]], 1);
+                    }
+                }
+            } else if (begin + ahead < n) {
+                #pragma GCC unroll 19
+                for (int q = 0; q < 19; ++q) __builtin_prefetch(&f[q * fs + begin + ahead], 1);
+            }
+            R d[19][block];
+            if (width == block) {
+                gather<Odd, block>(f, s, begin, d);
+            } else {
+                for (int q = 0; q < 19; ++q)
+                    for (std::size_t l = width; l < block; ++l) d[q][l] = R(0); // idle lanes: rest state
+                gather<Odd, 0>(f, s, begin, d, width);
+            }
+            closeLinks(k, d);
+            collideTrtLanes<R, static_cast<int>(block)>(d, p);
+            saveLinks(k, d);
+            if (width == block)
+                scatter<Odd, block>(f, s, begin, d);
+            else
+                scatter<Odd, 0>(f, s, begin, d, width);
+        }
+        pending_ = true;
+    }
+
+    /// Reads block `begin`'s populations; W = block for a full block (constant trip count).
+    template <bool Odd, std::size_t W>
+    void gather(const R* __restrict f, const std::int32_t* __restrict s, std::size_t begin, R (&d)[19][block],
+                std::size_t width = W) const
+    {
+        const std::size_t lanes = W ? W : width, fs = stride_, ss = slotStride_;
+#pragma omp simd
+        for (std::size_t l = 0; l < lanes; ++l) d[0][l] = f[begin + l];
+        #pragma GCC unroll 19
+        for (int q = 1; q < 19; ++q) {
+            if constexpr (Odd) {
+                const std::int32_t* from = &s[(D3Q19::opposite(q) - 1) * ss + begin];
+#pragma omp simd
+                for (std::size_t l = 0; l < lanes; ++l) d[q][l] = f[from[l]];
+            } else {
+#pragma omp simd
+                for (std::size_t l = 0; l < lanes; ++l) d[q][l] = f[q * fs + begin + l];
             }
         }
-        even_.scratch.resize(even_.target.size());
-        odd_.scratch.resize(odd_.target.size());
     }
 
-    /// The general entries are gathered first and written last: a Bouzidi link's landed value
-    /// can be another link's target. The sources of central entries come from fluid neighbours
-    /// and are never targets, so those are updated in one pass.
-    void correctLinks(LinkCorrections& t)
+    template <bool Odd, std::size_t W>
+    void scatter(R* __restrict f, const std::int32_t* __restrict s, std::size_t begin, const R (&d)[19][block],
+                 std::size_t width = W) const
     {
-        const std::size_t count = t.target.size(), central = t.centralTarget.size();
-        if (count + central == 0) return;
-        R* __restrict f = f_.data();
-        R* __restrict tmp = t.scratch.data();
-        const std::int32_t* __restrict ct = t.centralTarget.data();
-        const std::int32_t* __restrict cu = t.centralUpstream.data();
-        const std::int32_t* __restrict cl = t.centralLanded.data();
-        const R* __restrict kappa = t.kappa.data();
-#pragma omp parallel if (count + central >= parallelNodes)
-        {
-#pragma omp for schedule(static) nowait
-            for (std::size_t l = 0; l < count; ++l)
-                tmp[l] = t.a[l] * f[t.target[l]] + t.b[l] * f[t.upstream[l]] + t.b2[l] * f[t.landed[l]] + t.c[l];
-#pragma omp for schedule(static)
-            for (std::size_t l = 0; l < central; ++l) f[ct[l]] += kappa[l] * (f[cu[l]] - f[cl[l]]);
-#pragma omp for schedule(static)
-            for (std::size_t l = 0; l < count; ++l) f[t.target[l]] = tmp[l];
+        const std::size_t lanes = W ? W : width, fs = stride_, ss = slotStride_;
+#pragma omp simd
+        for (std::size_t l = 0; l < lanes; ++l) f[begin + l] = d[0][l];
+        #pragma GCC unroll 19
+        for (int q = 1; q < 19; ++q) {
+            if constexpr (Odd) {
+                const std::int32_t* to = &s[(q - 1) * ss + begin];
+#pragma omp simd
+                for (std::size_t l = 0; l < lanes; ++l) f[to[l]] = d[q][l];
+            } else {
+#pragma omp simd
+                for (std::size_t l = 0; l < lanes; ++l) f[D3Q19::opposite(q) * fs + begin + l] = d[q][l];
+            }
         }
     }
-
-    static constexpr std::size_t block = 64 / sizeof(R) * 2;  ///< nodes per SIMD/prefetch block (two lines)
-    static constexpr std::size_t ahead = 2048 / sizeof(R);    ///< prefetch distance: 2 KiB per stream
 
     std::size_t nodes_;
     std::size_t stride_;
@@ -370,8 +428,9 @@ private:
     CollisionParameters<R> p_;
     AlignedBuffer<R> f_;                ///< f_q - w_q of node n at [q * stride_ + n]
     AlignedBuffer<std::int32_t> slots_; ///< AA targets, [(q-1) * slotStride_ + n]
-    LinkCorrections even_;              ///< applied after the odd half-step
-    LinkCorrections odd_;               ///< applied after the even half-step
+    LinkTable central_;                 ///< CLI links
+    LinkTable general_;                 ///< Bouzidi links and density planes
+    bool pending_ = false;              ///< links to close at the next gather (none before the first step or after setState)
 };
 
 } // namespace
