@@ -9,4 +9,5 @@ target_link_libraries(packfoam_generator
   PRIVATE packfoam_warnings packfoam_native)
 
 add_executable(packSpheres apps/packSpheres.cpp)
-target_link_libraries(packSpheres PRIVATE packfoam::generator packfoam_warnings)
+# The app, not the library, links pores: the report's pore network comes in as a callback.
+target_link_libraries(packSpheres PRIVATE packfoam::generator packfoam::pores packfoam_warnings)

@@ -9,5 +9,6 @@ target_link_libraries(packfoam_lbm
   PRIVATE packfoam_warnings packfoam_native)
 
 add_executable(lbmPermeability apps/lbmPermeability.cpp)
-target_link_libraries(lbmPermeability PRIVATE packfoam::lbm packfoam_warnings)
+# The app links pores to voxelise an STL surface; the library stays free of CGAL.
+target_link_libraries(lbmPermeability PRIVATE packfoam::lbm packfoam::pores packfoam_warnings)
 

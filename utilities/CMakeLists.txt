@@ -1,10 +1,12 @@
 # packfoam::foam — drives OpenFOAM's executables: poreMesh (pore-space STL, blockMeshDict,
-# snappyHexMeshDict, the case from foamCase/) and foamPermeability (k from simpleFoam output).
+# snappyHexMeshDict, the case from foamCase/; a packing or a closed STL surface) and
+# foamPermeability (k from simpleFoam output).
 file(GLOB foam_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(packfoam_foam ${foam_sources})
 add_library(packfoam::foam ALIAS packfoam_foam)
 target_include_directories(packfoam_foam PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(packfoam_foam PUBLIC packfoam::core PRIVATE packfoam_warnings)
+# pores (private) reads, checks and voxelises a closed STL given as poreMeshDict's surface.
+target_link_libraries(packfoam_foam PUBLIC packfoam::core PRIVATE packfoam::pores packfoam_warnings)
 # The template case is found beside the sources unless PACKFOAM_FOAM_TEMPLATE points elsewhere.
 target_compile_definitions(packfoam_foam PRIVATE
   PACKFOAM_FOAM_TEMPLATE_DIR="${PROJECT_SOURCE_DIR}/foamCase")
@@ -13,5 +15,8 @@ add_executable(poreMesh apps/poreMesh.cpp)
 target_link_libraries(poreMesh PRIVATE packfoam::foam packfoam_warnings)
 add_executable(foamPermeability apps/foamPermeability.cpp)
 target_link_libraries(foamPermeability PRIVATE packfoam::foam packfoam_warnings)
+# surfaceSphere: a packing's spheres as one closed STL (for the surface inputs' tutorial).
+add_executable(surfaceSphere apps/surfaceSphere.cpp)
+target_link_libraries(surfaceSphere PRIVATE packfoam::core packfoam_warnings)
 add_executable(permeabilityReport apps/permeabilityReport.cpp)
 target_link_libraries(permeabilityReport PRIVATE packfoam::foam packfoam_warnings)

@@ -99,9 +99,18 @@ PackSettings readPackSettings(const Dictionary& d)
     if (d.found("stl") && !(d.values("stl").size() == 1 && d.values("stl")[0].text == "auto"))
         s.writeStl = d.getBool("stl");
     s.stlRefinement = static_cast<int>(d.getIntOr("stlRefinement", 2, Range::closed(0, 5)));
+    // poreNetwork: auto | yes | no; add the pore network (critical throat radius r_min, mean
+    // pore radius r_max, geodesic tortuosity, kappaHat, network permeability) to the report;
+    // default auto: only up to 20000 spheres (it costs ~3 s per 10^4 spheres).
+    const auto network = d.getChoice("poreNetwork", {"auto", "yes", "no"}, "auto");
+    s.poreNetwork = network == "yes" ? PoreNetworkMode::Yes : network == "no" ? PoreNetworkMode::No : PoreNetworkMode::Auto;
+    // flowDirection: x | y | z; the flow axis of the pore network's r_min, tortuosity and
+    // permeability; default z.
+    s.flowAxis = d.getChoice("flowDirection", {"x", "y", "z"}, "z")[0] - 'x';
 
     d.warnUnused({"scale", "domain", "periodic", "seed", "volumeFraction", "method", "radius", "position",
-                  "compactFilterCoeffs", "densifyCoeffs", "voxels", "stl", "stlRefinement"});
+                  "compactFilterCoeffs", "densifyCoeffs", "voxels", "stl", "stlRefinement", "poreNetwork",
+                  "flowDirection"});
     return s;
 }
 

@@ -1,6 +1,6 @@
 // packSpheres: packDict → generate (compactFilter or densify, then the position filter)
-// → exact overlap and containment checks → report → every output, written atomically
-// and only after everything has succeeded.
+// → exact overlap and containment checks → report (with the pore network of Lin et al. 2022's
+// kappaHat when asked) → every output, written atomically and only after everything has succeeded.
 #include "packfoam/generator/PackSpheres.hpp"
 
 #include "packfoam/core/AtomicFile.hpp"
@@ -112,14 +112,53 @@ GeneratedPacking generatePacking(const PackSettings& s, const Dictionary& dict)
     return {std::move(packing), std::move(generation)};
 }
 
-void packSpheres(const CaseOptions& options)
+std::optional<std::string> poreNetworkSkipReason(const PackSettings& s, std::size_t spheres, bool summaryAvailable,
+                                                 const Dictionary& dict)
+{
+    if (s.poreNetwork == PoreNetworkMode::No) return "poreNetwork no";
+    if (!summaryAvailable) {
+        if (s.poreNetwork == PoreNetworkMode::Yes)
+            dict.fail("poreNetwork", "yes needs the pore-network module, which this program is built without; run the "
+                                     "packSpheres application, or set poreNetwork auto or no.");
+        return "the pore-network module is not linked into this program";
+    }
+    if (s.poreNetwork == PoreNetworkMode::Auto && spheres > maxAutoPoreNetworkSpheres)
+        return "poreNetwork auto and " + std::to_string(spheres) + " spheres, more than " +
+               std::to_string(maxAutoPoreNetworkSpheres) + " (about 3 s per 10^4 spheres); set poreNetwork yes to compute "
+               "it, or run poreNetwork on the case";
+    return std::nullopt;
+}
+
+Json poreNetworkReport(const Packing& packing, const PackSettings& s, const Dictionary& dict,
+                       const PoreNetworkSummary& summary)
+{
+    const auto skip = poreNetworkSkipReason(s, packing.spheres.size(), static_cast<bool>(summary), dict);
+    if (skip) return Json{{"computed", false}, {"reason", *skip}};
+    info("packSpheres: pore network of " + std::to_string(packing.spheres.size()) + " spheres, flow along " +
+         std::string(1, static_cast<char>('x' + s.flowAxis)));
+    const auto t = Clock::now();
+    Json j;
+    try {
+        j = summary(packing, s.flowAxis);
+    } catch (const Error& e) {
+        if (s.poreNetwork == PoreNetworkMode::Yes) throw;
+        warning(std::string("packSpheres: the pore network is left out of the report: ") + e.what());
+        return Json{{"computed", false}, {"reason", e.what()}};
+    }
+    j["computed"] = true;
+    j["seconds"] = secondsSince(t);
+    return j;
+}
+
+void packSpheres(const CaseOptions& options, const PoreNetworkSummary& poreNetwork)
 {
     const auto start = Clock::now();
     const Dictionary dict = Dictionary::readFile(options.dictPath("packDict"));
     const PackSettings s = readPackSettings(dict);
     auto [packing, generation] = generatePacking(s, dict);
 
-    const Json report = packingReport(packing, s, generation);
+    Json report = packingReport(packing, s, generation);
+    report["poreNetwork"] = poreNetworkReport(packing, s, dict, poreNetwork);
     const std::string markdown = reportMarkdown(report);
     const double triangles = double(packing.spheres.size()) * 20.0 * std::pow(4.0, s.stlRefinement);
     const bool writeStl = s.writeStl.value_or(triangles <= maxAutoStlTriangles);

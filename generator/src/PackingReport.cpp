@@ -1,6 +1,7 @@
 // The packing report (PackingReport.hpp): statistics that show a packing follows its
 // laws. Tests follow the paper's Section 4.2 (χ² of the sizes, Table 3; KS and
-// Shapiro–Wilk of the positions, Table 4) and extend them to the volume basis.
+// Shapiro–Wilk of the positions, Table 4) and extend them to the volume basis. The pore-network
+// section states r_min, r_max, tortuosity and kappaHat as Lin et al. (2022), Sec. 5.4.2, define them.
 #include "packfoam/generator/PackingReport.hpp"
 
 #include "packfoam/core/Log.hpp"
@@ -230,6 +231,38 @@ std::string reportMarkdown(const Json& r)
         for (const auto& [axis, a] : r["position"].items()) m << ' ' << num(a["slabSolidFraction"][i], 3) << " |";
         m << '\n';
     }
+    m << poreNetworkMarkdown(r.contains("poreNetwork") ? r["poreNetwork"] : Json());
+    return m.str();
+}
+
+std::string poreNetworkMarkdown(const Json& n)
+{
+    std::ostringstream m;
+    m << "\n## Pore network\n\n";
+    if (n.is_null() || !n.value("computed", false)) {
+        m << "Not computed: " << (n.is_object() ? n.value("reason", std::string("not asked for")) : std::string("not asked for"))
+          << ".\n";
+        return m.str();
+    }
+    m << "Regular triangulation of the sphere centres weighted by r² (one pore per tetrahedron, one throat per "
+         "facet), flow along " << n.value("flowDirection", std::string("z")) << ". Definitions (Lin et al. 2022, "
+         "Sec. 5.4.2):\n\n"
+         "- r_min: critical (percolating) throat radius, the largest r for which the throats of radius ≥ r still "
+         "join the inlet to the outlet;\n"
+         "- r_max: mean pore-body radius (the largest empty sphere of each pore);\n"
+         "- τ: geodesic tortuosity, the shortest path through pore centres from inlet to outlet over the box length;\n"
+         "- κ̂ = (0.94 r_min + 0.06 r_max)² ε^2.14 τ^−2.44 / 8;\n"
+         "- network k: Hagen–Poiseuille conductance A R_h² / (2 μ L) per throat (Chareyre et al. 2012).\n\n";
+    m << "| quantity | value |\n|---|---|\n";
+    m << "| pores / throats | " << num(n["poreCount"]) << " / " << num(n["throatCount"]) << " |\n";
+    m << "| porosity ε | " << num(n["porosity"]) << " |\n";
+    m << "| percolating | " << (n.value("percolating", false) ? "yes" : "no") << " |\n";
+    m << "| r_min [m] | " << num(n["rMin"]) << " |\n";
+    m << "| r_max [m] | " << num(n["rMax"]) << " |\n";
+    m << "| geodesic tortuosity τ | " << num(n["tortuosity"]) << " |\n";
+    m << "| κ̂ [m²] | " << num(n["kappaHat"]) << " |\n";
+    m << "| network permeability [m²] | " << num(n["networkPermeability"]) << " |\n";
+    if (n.contains("coordinationNumber")) m << "| coordination number (throats per pore) | " << num(n["coordinationNumber"], 3) << " |\n";
     return m.str();
 }
 

@@ -1,4 +1,4 @@
-// lbmPermeability: dictionary keys, voxelisation or voxel image, forcing for the Stokes regime,
+// lbmPermeability: dictionary keys, voxelisation, voxel image or closed STL surface, forcing for the Stokes regime,
 // result files, SIGINT checkpoints. Darcy permeability k = nu U / F (lattice) times dx^2 (Units);
 // Kozeny-Carman (Carman 1937) estimates k only to pick the force.
 #include "packfoam/lbm/Permeability.hpp"
@@ -51,7 +51,32 @@ LbmSettings readLbmSettings(const Dictionary& d)
         if (d.found("resolution"))
             warning(d.where("resolution") + ": resolution is ignored: the image sets the lattice, one node per voxel.");
     }
-    // resolution: integer >= 4; lattice cells along the longest box edge; default 64 (packing only).
+    // surface: word or "string"; a closed STL (binary or ASCII) as the solid instead of the
+    // packing, relative to the case, e.g. "constant/triSurface/solid.stl"; needs bounds. No default.
+    if (auto surface = d.findWord("surface")) {
+        if (d.found("packing") || d.found("image"))
+            d.fail("surface", std::string("and ") + (d.found("packing") ? "packing" : "image") +
+                                  " are both given; keep one solid: the packing CSV, the voxel image or the STL surface.");
+        s.surface = *surface;
+        // bounds: ((x0 y0 z0) (x1 y1 z1)) [m]; the box of a surface case, x0 < x1 etc.; required
+        // with surface. Its periodic axes follow sides and drive, as for a voxel image.
+        if (!d.found("bounds"))
+            d.fail("surface", "\"" + *surface + "\" needs the box it fills: add bounds ((x0 y0 z0) (x1 y1 z1)); in metres.");
+        const auto rows = d.getTable("bounds", 3);
+        if (rows.size() != 2)
+            d.fail("bounds", "has " + std::to_string(rows.size()) + " points; give two corners, ((x0 y0 z0) (x1 y1 z1)).");
+        for (int a = 0; a < 3; ++a) {
+            s.boundsLower[a] = rows[0][static_cast<std::size_t>(a)];
+            s.boundsUpper[a] = rows[1][static_cast<std::size_t>(a)];
+            if (!(s.boundsUpper[a] > s.boundsLower[a]))
+                d.fail("bounds", std::string("upper corner ") + char('x' + a) + " = " + formatNumber(s.boundsUpper[a]) +
+                                     " is not above the lower " + formatNumber(s.boundsLower[a]) +
+                                     "; give the lower corner first, then the upper one.");
+        }
+    } else if (d.found("bounds")) {
+        warning(d.where("bounds") + ": bounds is ignored: it sets the box of a surface case only.");
+    }
+    // resolution: integer >= 4; lattice cells along the longest box edge; default 64 (packing, surface).
     if (!s.image) s.resolution = static_cast<int>(d.getIntOr("resolution", 64, Range::closed(4, 2048)));
     // flowDirection: x | y | z; the axis of the mean flow; default z (the paper).
     const std::string axis = d.getChoice("flowDirection", {"x", "y", "z"}, "z");
@@ -70,10 +95,13 @@ LbmSettings readLbmSettings(const Dictionary& d)
     // at a = 10 and 12 cells); bouzidi: the linear interpolated bounce-back of Bouzidi, Firdaouss
     // & Lallemand (2001), as accurate at tau = 1 but tau-dependent; halfway: the staircase (first
     // order). Images have no surface, so halfway only (their default).
+    // A surface case is voxelised like an image, so halfway only.
+    const bool staircase = s.image || s.surface;
     const std::string boundary =
-        d.getChoice("boundary", {"cli", "bouzidi", "halfway"}, s.image ? "halfway" : "cli");
-    if (s.image && boundary != "halfway")
-        d.fail("boundary", boundary + " needs the sphere surfaces, which a voxel image does not have; use boundary halfway.");
+        d.getChoice("boundary", {"cli", "bouzidi", "halfway"}, staircase ? "halfway" : "cli");
+    if (staircase && boundary != "halfway")
+        d.fail("boundary", boundary + " needs the sphere surfaces, which " + (s.image ? "a voxel image" : "an STL surface") +
+                               " case does not have here; use boundary halfway.");
     if (boundary == "halfway") s.interpolation.reset();
     else s.interpolation = boundary == "cli" ? WallInterpolation::Central : WallInterpolation::Bouzidi;
     // collision: BGK | TRT; default TRT (viscosity-independent permeability with magic 3/16).
@@ -107,7 +135,7 @@ LbmSettings readLbmSettings(const Dictionary& d)
     s.latticeForce = d.findScalar("latticeForce", Range{0, 1e-2, true, false});
     // writeFields: bool; write velocity, pressure and solid as .vti; default true.
     s.writeFields = d.getBoolOr("writeFields", true);
-    d.warnUnused({"packing", "image", "dims", "voxelSize", "boundary", "resolution", "flowDirection", "sides", "drive",
+    d.warnUnused({"packing", "image", "dims", "voxelSize", "surface", "bounds", "boundary", "resolution", "flowDirection", "sides", "drive",
                   "collision", "tau", "magic", "precision", "tolerance", "maxSteps", "checkInterval", "paperCriterion", "reynolds", "latticeForce", "writeFields"});
     return s;
 }
@@ -238,6 +266,10 @@ Json permeabilityJson(const PermeabilityResult& r, const LbmSettings& s)
     j["drive"] = toString(s.solver.drive);
     j["boundary"] = boundaryName(s);
     if (s.image) j["image"] = s.image->string();
+    if (s.surface) {
+        j["surface"] = s.surface->string();
+        j["bounds"] = {{s.boundsLower.x, s.boundsLower.y, s.boundsLower.z}, {s.boundsUpper.x, s.boundsUpper.y, s.boundsUpper.z}};
+    }
     j["sides"] = s.wallSides ? "wall" : "periodic";
     j["flowDirection"] = std::string(1, char('x' + s.solver.flowAxis));
     j["tortuosity"] = r.lattice.tortuosity;
@@ -255,7 +287,7 @@ Json permeabilityJson(const PermeabilityResult& r, const LbmSettings& s)
 
 namespace {
 
-void writeFields(const std::filesystem::path& file, const VoxelGrid& grid, const PermeabilityResult& r)
+void writeFields(const std::filesystem::path& file, const VoxelGrid& grid, const PermeabilityResult& r, const Vec3& origin)
 {
     const std::size_t cells = grid.cellCount();
     std::vector<float> velocity(3 * cells, 0.0f), pressure(cells, 0.0f);
@@ -271,7 +303,7 @@ void writeFields(const std::filesystem::path& file, const VoxelGrid& grid, const
     arrays.push_back({"velocityOverDarcyVelocity", 3, std::move(velocity)});
     arrays.push_back({"latticePressure", 1, std::move(pressure)});
     arrays.push_back({"solid", 1, grid.solid});
-    writeVti(file, grid.cells, {grid.spacing, grid.spacing, grid.spacing}, {0, 0, 0}, arrays);
+    writeVti(file, grid.cells, {grid.spacing, grid.spacing, grid.spacing}, origin, arrays);
 }
 
 std::atomic<bool> stopFlag{false};
@@ -361,7 +393,7 @@ RestartState readCheckpoint(const std::filesystem::path& file, std::uint64_t key
 
 void requestStop() { stopFlag.store(true); }
 
-RunOutcome runLbmPermeability(const CaseOptions& options, bool restart)
+RunOutcome runLbmPermeability(const CaseOptions& options, bool restart, const SurfaceVoxeliser& voxeliseSurface)
 {
     const std::filesystem::path dictPath = options.dictPath("lbmDict");
     const Dictionary dict = Dictionary::readFile(dictPath);
@@ -376,6 +408,17 @@ RunOutcome runLbmPermeability(const CaseOptions& options, bool restart)
              std::to_string(grid.cells[1]) + " x " + std::to_string(grid.cells[2]) + " voxels of " +
              formatNumber(grid.spacing, 4) + " m, " + toString(settings.solver.collision) + " tau " +
              formatNumber(settings.solver.tau) + ", " + toString(settings.solver.precision));
+    } else if (settings.surface) {
+        const std::filesystem::path file = inCase(*settings.surface);
+        if (!voxeliseSurface)
+            dict.fail("surface", "needs the STL voxeliser, which this program is built without; run the "
+                                 "lbmPermeability application.");
+        grid = voxeliseSurface(file, settings.boundsLower, settings.boundsUpper, settings.resolution);
+        info("lbmPermeability: surface " + file.string() + ", " + std::to_string(grid.cells[0]) + " x " +
+             std::to_string(grid.cells[1]) + " x " + std::to_string(grid.cells[2]) + " voxels of " +
+             formatNumber(grid.spacing, 4) + " m, porosity " + formatNumber(grid.porosity(), 4) + ", " +
+             toString(settings.solver.collision) + " tau " + formatNumber(settings.solver.tau) + ", " +
+             toString(settings.solver.precision) + ", drive " + toString(settings.solver.drive));
     } else {
         packing = readPackingCsv(inCase(settings.packing));
         grid = voxelise(*packing, settings.resolution);
@@ -404,7 +447,7 @@ RunOutcome runLbmPermeability(const CaseOptions& options, bool restart)
         warning("not converged after " + std::to_string(result.lattice.steps) + " steps (relative change " +
                 formatNumber(result.lattice.relativeChange, 3) + "); raise maxSteps or tolerance.");
     if (result.lattice.interrupted) writeCheckpoint(checkpoint, key, *result.lattice.restart);
-    if (result.percolating && settings.writeFields) writeFields(out / "fields.vti", grid, result);
+    if (result.percolating && settings.writeFields) writeFields(out / "fields.vti", grid, result, settings.surface ? settings.boundsLower : Vec3{});
     writeJson(out / "permeability.json", permeabilityJson(result, settings));
     if (result.lattice.converged) std::filesystem::remove(checkpoint);
     info("permeability " + formatNumber(result.permeability, 5) + " m^2, porosity " + formatNumber(result.porosity, 4) +

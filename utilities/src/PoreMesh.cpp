@@ -1,6 +1,7 @@
-// poreMesh: writes the OpenFOAM case for a packing (pores.stl from StlWriter's icospheres,
-// blockMeshDict, snappyHexMeshDict, drive settings) and runs/checks the meshing. Settings
-// follow ../shared/reference/openfoam-v1912.md (castellate + snap, minVol 1e-30, simple).
+// poreMesh: writes the OpenFOAM case for a packing (pores.stl from StlWriter's icospheres) or a
+// closed STL surface (pores.stl = that surface in mesh units), with blockMeshDict,
+// snappyHexMeshDict and drive settings, and runs/checks the meshing. Settings follow
+// ../shared/reference/openfoam-v1912.md (castellate + snap, minVol 1e-30, simple).
 #include "packfoam/foam/PoreMesh.hpp"
 
 #include "packfoam/core/AtomicFile.hpp"
@@ -8,6 +9,7 @@
 #include "packfoam/core/Log.hpp"
 #include "packfoam/core/StlWriter.hpp"
 #include "packfoam/foam/FoamRunner.hpp"
+#include "packfoam/pores/SurfaceVoxeliser.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -215,12 +217,13 @@ Packing effectivePacking(const Packing& packing, const PoreMeshSettings& setting
     return p;
 }
 
-CaseGeometry caseGeometry(const Packing& packing, const PoreMeshSettings& s)
+namespace {
+
+/// What caseGeometry derives from the box alone, given the solid volume [m^3] and a grain
+/// diameter d [m] for the Kozeny-Carman scale of the flow rate.
+CaseGeometry boxGeometry(const Box& box, double solidVolume, double diameter, const PoreMeshSettings& s)
 {
-    if (packing.spheres.empty())
-        throw InputError("the packing has no spheres: there is no pore space to mesh; check constant/packing.csv.");
     CaseGeometry g;
-    const Box& box = packing.box;
     g.lengthScale = std::max({box.length.x, box.length.y, box.length.z});
     const int f = s.flowAxis;
     const auto sides = sideAxes(f);
@@ -256,29 +259,55 @@ CaseGeometry caseGeometry(const Packing& packing, const PoreMeshSettings& s)
     g.packingPlanes = {0.3 * dx, g.packingLength - 0.3 * dx};
     g.crossSection = (upper[sides[0]] - lower[sides[0]]) * (upper[sides[1]] - lower[sides[1]]);
 
-    const Packing eff = effectivePacking(packing, s);
     const double boxVolume = box.volume() / std::pow(g.lengthScale, 3);
-    const double solid = eff.solidVolume() / std::pow(g.lengthScale, 3);
+    const double solid = solidVolume / std::pow(g.lengthScale, 3);
     const double packingPorosity = 1 - solid / boxVolume;
     g.porosity = 1 - solid / (g.flowLength * g.crossSection);
 
-    // Kozeny-Carman with the Sauter diameter: only the scale of Q, for the stopping tolerance.
-    double d3 = 0, d2 = 0;
-    for (const auto& sp : eff.spheres) {
-        const double d = 2 * sp.radius / g.lengthScale;
-        d3 += d * d * d;
-        d2 += d * d;
-    }
-    const double d32 = d3 / d2;
+    // Kozeny-Carman: only the scale of Q, for the stopping tolerance.
+    const double d = diameter / g.lengthScale;
     const double eps = std::clamp(packingPorosity, 0.05, 0.999);
-    const double kEstimate = eps * eps * eps * d32 * d32 / (180 * (1 - eps) * (1 - eps));
+    const double kEstimate = eps * eps * eps * d * d / (180 * (1 - eps) * (1 - eps));
     g.pressureDrop = 1;
     g.bodyForce = 1;
     g.flowRateEstimate = g.drive == Drive::pressure ? kEstimate * g.crossSection * g.pressureDrop / g.flowLength
                                                     : kEstimate * g.crossSection * g.bodyForce;
+    return g;
+}
+
+double surfaceArea(const TriangleMesh& mesh)
+{
+    double area = 0;
+    for (const auto& t : mesh.triangles)
+        area += 0.5 * norm(cross(mesh.vertices[t[1]] - mesh.vertices[t[0]], mesh.vertices[t[2]] - mesh.vertices[t[0]]));
+    return area;
+}
+
+/// Voxels of the pore-space analysis along the longest edge: fine enough for the narrowest
+/// feature (`cellsPerFeature` given) and twice the background, within [32, 240].
+int analysisResolution(const PoreMeshSettings& s, double cellsPerFeature)
+{
+    return std::clamp(std::max(2 * s.background, static_cast<int>(std::ceil(cellsPerFeature))), 32, 240);
+}
+
+} // namespace
+
+CaseGeometry caseGeometry(const Packing& packing, const PoreMeshSettings& s)
+{
+    if (packing.spheres.empty())
+        throw InputError("the packing has no spheres: there is no pore space to mesh; check constant/packing.csv.");
+    const Packing eff = effectivePacking(packing, s);
+    // Sauter diameter d32 = sum d^3 / sum d^2.
+    double d3 = 0, d2 = 0;
+    for (const auto& sp : eff.spheres) {
+        const double d = 2 * sp.radius;
+        d3 += d * d * d;
+        d2 += d * d;
+    }
+    CaseGeometry g = boxGeometry(packing.box, eff.solidVolume(), d3 / d2, s);
 
     // Icosphere level: triangle edges (about 1.05 r / 2^level) no longer than the finest cell.
-    const double finest = dx / std::pow(2.0, s.surfaceLevel[1]);
+    const double finest = 1.0 / s.background / std::pow(2.0, s.surfaceLevel[1]);
     const double rMin = eff.minRadius() / g.lengthScale;
     int level = static_cast<int>(std::ceil(std::log2(std::max(1.0, 1.05 * rMin / finest))));
     level = std::clamp(level, 2, 5);
@@ -287,53 +316,82 @@ CaseGeometry caseGeometry(const Packing& packing, const PoreMeshSettings& s)
     return g;
 }
 
+CaseGeometry caseGeometry(const SurfaceSolid& solid, const VoxelGrid& voxels, const PoreMeshSettings& s)
+{
+    const double solidVolume = (1 - voxels.porosity()) * solid.box.volume();
+    const double area = surfaceArea(solid.mesh);
+    const double longest = std::max({solid.box.length.x, solid.box.length.y, solid.box.length.z});
+    // Hydraulic grain diameter 6 V_s / S (the d32 of spheres); the box edge when there is no solid.
+    const double d = solidVolume > 0 && area > 0 ? 6 * solidVolume / area : longest;
+    return boxGeometry(solid.box, solidVolume, d, s);
+}
+
+SurfaceSolid readSurfaceSolid(const fs::path& caseDir, const PoreMeshSettings& s)
+{
+    if (!s.surface) throw InputError(s.source + ": no surface given; add surface \"constant/triSurface/solid.stl\";");
+    const fs::path file = s.surface->is_absolute() ? *s.surface : caseDir / *s.surface;
+    SurfaceSolid solid;
+    solid.source = file.string();
+    solid.mesh = pores::readStl(file);
+    pores::checkClosedSurface(solid.mesh, solid.source);
+    solid.lower = s.boundsLower;
+    for (Vec3& v : solid.mesh.vertices) v -= s.boundsLower;
+    solid.box.length = s.boundsUpper - s.boundsLower;
+    const auto sides = sideAxes(s.flowAxis);
+    solid.box.periodic[static_cast<std::size_t>(sides[0])] = solid.box.periodic[static_cast<std::size_t>(sides[1])] =
+        s.sides == Sides::cyclic;
+    solid.box.periodic[static_cast<std::size_t>(s.flowAxis)] = s.drive == Drive::bodyForce;
+    return solid;
+}
+
 fs::path defaultTemplateDir()
 {
     if (const char* env = std::getenv("PACKFOAM_FOAM_TEMPLATE"); env && *env) return env;
     return PACKFOAM_FOAM_TEMPLATE_DIR;
 }
 
-Json writePoreMeshCase(const fs::path& caseDir, const Packing& packing, const PoreMeshSettings& s,
-                       const fs::path& templateDir, int ranks)
+namespace {
+
+void requireTemplate(const fs::path& templateDir, int ranks)
 {
     if (!fs::is_regular_file(templateDir / "system" / "controlDict") || !fs::is_directory(templateDir / "0.orig"))
         throw IoError("the template case " + templateDir.string() + " lacks system/controlDict or 0.orig; "
                       "set PACKFOAM_FOAM_TEMPLATE to packFoam's foamCase folder.");
     if (ranks < 1) throw InputError("-parallel " + std::to_string(ranks) + ": the number of ranks must be >= 1.");
-    CaseGeometry g = caseGeometry(packing, s);
-    if (s.contacts != Contacts::raw)
-        warning(s.source + ": contacts " + (s.contacts == Contacts::shrink ? "shrink " : "grow ") +
-                formatNumber(s.contactFactor) + " multiplies every radius: a model change, not a meshing fix "
-                "(1 % shrink raised k by about 5 %, 1 % grow lowered it by about 4 %).");
+}
 
-    // Work in units of the longest edge: the mesh is O(1) and nu = 1 (minVol trap avoided).
-    Packing unit = effectivePacking(packing, s);
-    const double inv = 1.0 / g.lengthScale;
-    unit.box.length = unit.box.length * inv;
-    for (auto& sp : unit.spheres) {
-        sp.centre = sp.centre * inv;
-        sp.radius *= inv;
-    }
+/// Which axes the pore-space regions connect through: cyclic sides, and the flow for bodyForce.
+std::array<bool, 3> wrapAxes(const CaseGeometry& g, const PoreMeshSettings& s)
+{
     std::array<bool, 3> wrap{false, false, false};
     const auto sides = sideAxes(s.flowAxis);
     if (s.sides == Sides::cyclic) wrap[sides[0]] = wrap[sides[1]] = true;
     if (g.drive == Drive::bodyForce) wrap[s.flowAxis] = true;
-    const double rMin = unit.minRadius();
-    const int resolution = std::clamp(std::max(2 * s.background, static_cast<int>(std::ceil(6.0 / rMin))), 32, 240);
-    const PoreSpace pores = analysePoreSpace(unit, wrap, s.flowAxis, resolution);
-    g.locationInMesh = pores.location;
-    if (sphereClearance(unit, g.locationInMesh) <= 0)
-        throw NumericalError("locationInMesh " + vec(g.locationInMesh) + " lies inside a sphere: it would mesh the solid.");
+    return wrap;
+}
+
+/// Warnings on the chosen point and the pockets the mesh will leave out.
+void warnAboutPoreSpace(const PoreSpace& pores, const PoreMeshSettings& s)
+{
     const double dx = 1.0 / s.background;
     if (pores.clearance < 0.5 * dx)
         warning("the widest point of the largest pore is only " + formatNumber(pores.clearance / dx, 3) +
-                " background cells from a sphere: raise background (now " + std::to_string(s.background) +
+                " background cells from the solid: raise background (now " + std::to_string(s.background) +
                 ") so that snappyHexMesh keeps the cell holding locationInMesh.");
     if (pores.pocketFraction > 0.01)
         warning(formatNumber(100 * pores.pocketFraction, 3) + " % of the box is fluid in pockets not connected to "
                 "the main pore; the mesh leaves them out (no flow passes through them).");
+}
 
-    // The case: template first, then what depends on the packing. Results of an earlier mesh
+/// The part of writePoreMeshCase shared by packings and surfaces: the template, the dictionaries,
+/// pores.stl (`surface`, mesh units) and case.json (`extra` merged in). `solidBoxVolume` is the
+/// volume of the solid's own box in mesh units: with the voxel porosity it gives voxelPorosity,
+/// the fluid fraction of the whole mesh box (buffers fluid) that the mesh-loss check compares with.
+Json writeCaseFiles(const fs::path& caseDir, const CaseGeometry& g, const PoreSpace& pores, const PoreMeshSettings& s,
+                    const fs::path& templateDir, int ranks, const TriangleMesh& surface, double solidBoxVolume,
+                    const Json& extra)
+{
+    // The case: template first, then what depends on the solid. Results of an earlier mesh
     // go: time folders, processor folders, the old polyMesh and the solver's output.
     fs::create_directories(caseDir);
     if (fs::is_directory(caseDir))
@@ -366,10 +424,10 @@ Json writePoreMeshCase(const fs::path& caseDir, const Packing& packing, const Po
     else
         fs::remove(caseDir / "constant" / "fvOptions");
 
-    const TriangleMesh surface = packingSurface(unit, g.sphereRefinement);
     writeStlBinary(caseDir / "constant" / "triSurface" / "pores.stl", surface, "spheres");
 
-    const double boxVolume = unit.box.volume();
+    const double dx = 1.0 / s.background;
+    const double meshBoxVolume = g.flowLength * g.crossSection;
     Json j;
     j["lengthScale"] = g.lengthScale;
     j["flowDirection"] = axisName(s.flowAxis);
@@ -379,32 +437,99 @@ Json writePoreMeshCase(const fs::path& caseDir, const Packing& packing, const Po
     j["bodyForce"] = g.bodyForce;
     j["flowLength"] = g.flowLength;
     j["crossSection"] = g.crossSection;
-    j["meshBoxVolume"] = g.flowLength * g.crossSection;
+    j["meshBoxVolume"] = meshBoxVolume;
     j["porosity"] = g.porosity;
-    j["packingPorosity"] = 1 - unit.solidVolume() / boxVolume;
+    // The fluid of the voxelised solid, buffers added: what the mesh should hold (pockets included).
+    j["voxelPorosity"] = 1 - (1 - pores.porosity) * solidBoxVolume / meshBoxVolume;
     j["buffer"] = s.buffer;
     j["packingLength"] = g.packingLength;
     if (s.buffer > 0) j["packingPlanes"] = {g.packingPlanes[0], g.packingPlanes[1]};
     j["background"] = s.background;
     j["backgroundCells"] = {g.cells[0], g.cells[1], g.cells[2]};
     j["surfaceLevel"] = {s.surfaceLevel[0], s.surfaceLevel[1]};
-    j["minRadiusPerCell"] = rMin / (dx / std::pow(2.0, s.surfaceLevel[1]));
     j["contacts"] = s.contacts == Contacts::raw ? "raw" : s.contacts == Contacts::shrink ? "shrink" : "grow";
     j["contactFactor"] = s.contactFactor;
-    j["spheres"] = packing.spheres.size();
-    j["sphereRefinement"] = g.sphereRefinement;
     j["triangles"] = surface.triangles.size();
     j["locationInMesh"] = {g.locationInMesh.x, g.locationInMesh.y, g.locationInMesh.z};
     j["locationClearance"] = pores.clearance;
     j["poreSpace"] = {{"voxels", {pores.voxels[0], pores.voxels[1], pores.voxels[2]}},
                       {"components", pores.components},
                       {"largestFraction", pores.largestFraction},
-                      {"pocketFraction", pores.pocketFraction}};
+                      {"pocketFraction", pores.pocketFraction},
+                      {"porosity", pores.porosity}};
     j["flowRateEstimate"] = g.flowRateEstimate;
     j["flowRateTolerance"] = s.flowRateTolerance;
     j["flowRateWindow"] = s.flowRateWindow;
+    j["finestCell"] = dx / std::pow(2.0, s.surfaceLevel[1]);
+    for (const auto& [key, value] : extra.items()) j[key] = value;
     writeJson(caseDir / "postProcessing" / "poreMesh" / "case.json", j);
     return j;
+}
+
+} // namespace
+
+Json writePoreMeshCase(const fs::path& caseDir, const Packing& packing, const PoreMeshSettings& s,
+                       const fs::path& templateDir, int ranks)
+{
+    requireTemplate(templateDir, ranks);
+    CaseGeometry g = caseGeometry(packing, s);
+    if (s.contacts != Contacts::raw)
+        warning(s.source + ": contacts " + (s.contacts == Contacts::shrink ? "shrink " : "grow ") +
+                formatNumber(s.contactFactor) + " multiplies every radius: a model change, not a meshing fix "
+                "(1 % shrink raised k by about 5 %, 1 % grow lowered it by about 4 %).");
+
+    // Work in units of the longest edge: the mesh is O(1) and nu = 1 (minVol trap avoided).
+    Packing unit = effectivePacking(packing, s);
+    const double inv = 1.0 / g.lengthScale;
+    unit.box.length = unit.box.length * inv;
+    for (auto& sp : unit.spheres) {
+        sp.centre = sp.centre * inv;
+        sp.radius *= inv;
+    }
+    const double rMin = unit.minRadius();
+    const PoreSpace pores = analysePoreSpace(unit, wrapAxes(g, s), s.flowAxis, analysisResolution(s, 6.0 / rMin));
+    g.locationInMesh = pores.location;
+    if (sphereClearance(unit, g.locationInMesh) <= 0)
+        throw NumericalError("locationInMesh " + vec(g.locationInMesh) + " lies inside a sphere: it would mesh the solid.");
+    warnAboutPoreSpace(pores, s);
+
+    const double dx = 1.0 / s.background;
+    Json extra;
+    extra["packingPorosity"] = 1 - unit.solidVolume() / unit.box.volume();
+    extra["minRadiusPerCell"] = rMin / (dx / std::pow(2.0, s.surfaceLevel[1]));
+    extra["spheres"] = packing.spheres.size();
+    extra["sphereRefinement"] = g.sphereRefinement;
+    return writeCaseFiles(caseDir, g, pores, s, templateDir, ranks, packingSurface(unit, g.sphereRefinement),
+                          unit.box.volume(), extra);
+}
+
+Json writePoreMeshCase(const fs::path& caseDir, const SurfaceSolid& solid, const PoreMeshSettings& s,
+                       const fs::path& templateDir, int ranks)
+{
+    requireTemplate(templateDir, ranks);
+    // The surface voxelised on the analysis grid: locationInMesh, the porosity, the stopping scale.
+    const int resolution = analysisResolution(s, 0);
+    const VoxelGrid voxels = pores::voxeliseSurface(solid.mesh, solid.box, resolution, solid.source);
+    CaseGeometry g = caseGeometry(solid, voxels, s);
+    const double inv = 1.0 / g.lengthScale;
+    Box unitBox = solid.box;
+    unitBox.length = unitBox.length * inv;
+    VoxelGrid unitVoxels = voxels;
+    unitVoxels.spacing *= inv;
+    const PoreSpace pores = analysePoreSpace(unitVoxels, unitBox, wrapAxes(g, s), s.flowAxis);
+    g.locationInMesh = pores.location;
+    warnAboutPoreSpace(pores, s);
+
+    TriangleMesh unit = solid.mesh;
+    for (Vec3& v : unit.vertices) v = v * inv;
+    Json extra;
+    extra["packingPorosity"] = pores.porosity; // the surface's own box, from its voxels
+    extra["surface"] = solid.source;
+    extra["bounds"] = {{solid.lower.x, solid.lower.y, solid.lower.z},
+                       {solid.lower.x + solid.box.length.x, solid.lower.y + solid.box.length.y,
+                        solid.lower.z + solid.box.length.z}};
+    extra["spheres"] = 0;
+    return writeCaseFiles(caseDir, g, pores, s, templateDir, ranks, unit, unitBox.volume(), extra);
 }
 
 CheckMeshSummary parseCheckMeshLog(const std::string& text)
@@ -456,7 +581,9 @@ Json runPoreMeshing(const fs::path& caseDir, int ranks)
         throw ExternalError("checkMesh printed no cell count or volume; see " + checkLog);
 
     const double boxVolume = caseInfo.at("meshBoxVolume").get<double>();
-    const double porosity = caseInfo.at("porosity").get<double>();
+    // The voxel porosity of the solid: right for overlapping spheres and surfaces alike (the
+    // summed sphere volumes count overlaps twice); older cases have only the summed one.
+    const double porosity = caseInfo.value("voxelPorosity", caseInfo.at("porosity").get<double>());
     const double meshFraction = summary.totalVolume / boxVolume;
     Json r;
     r["cells"] = summary.cells;
@@ -472,14 +599,14 @@ Json runPoreMeshing(const fs::path& caseDir, int ranks)
     writeJson(caseDir / "postProcessing" / "poreMesh" / "mesh.json", r);
 
     info("poreMesh: " + std::to_string(summary.cells) + " cells; fluid fraction of the mesh " +
-         formatNumber(meshFraction, 5) + " against the packing's porosity " + formatNumber(porosity, 5) + " (" +
+         formatNumber(meshFraction, 5) + " against the voxel porosity " + formatNumber(porosity, 5) + " (" +
          formatNumber(100 * (porosity - meshFraction) / porosity, 3) + " % of the fluid lost); " +
          std::to_string(r["pocketsRemoved"].get<int>()) + " isolated pockets left out; checkMesh: " +
          r["checkMesh"].get<std::string>() + "; snappyHexMesh " + formatNumber(snappy.wallSeconds, 3) + " s");
 
     // A point inside a sphere meshes the solid and checkMesh still says OK: catch it by volume.
     if (std::abs(porosity - meshFraction) > 0.1 * porosity)
-        throw NumericalError("the mesh holds fluid fraction " + formatNumber(meshFraction, 4) + " but the packing's porosity is " +
+        throw NumericalError("the mesh holds fluid fraction " + formatNumber(meshFraction, 4) + " but the voxel porosity is " +
                              formatNumber(porosity, 4) + ": snappyHexMesh meshed the wrong region or lost much of the "
                              "pore space; see " + snappy.log.lexically_normal().string() + " and raise background.");
     if (summary.regions > 1)
@@ -582,11 +709,15 @@ void poreMesh(const PoreMeshOptions& options)
     }
     const Dictionary dict = Dictionary::readFile(options.caseOptions.dictPath("poreMeshDict"));
     const PoreMeshSettings settings = readPoreMeshSettings(dict);
-    const Packing packing = readPackingCsv(caseDir / "constant" / "packing.csv");
     const fs::path templateDir = options.templateDir.empty() ? defaultTemplateDir() : options.templateDir;
-    const Json c = writePoreMeshCase(caseDir, packing, settings, templateDir, options.parallel);
+    const Json c = settings.surface
+                       ? writePoreMeshCase(caseDir, readSurfaceSolid(caseDir, settings), settings, templateDir, options.parallel)
+                       : writePoreMeshCase(caseDir, readPackingCsv(caseDir / "constant" / "packing.csv"), settings,
+                                           templateDir, options.parallel);
+    const std::string solid = settings.surface ? "surface " + c["surface"].get<std::string>()
+                                               : std::to_string(c["spheres"].get<std::size_t>()) + " spheres";
     info("poreMesh: wrote " + (caseDir / "system").string() + "/{blockMeshDict,snappyHexMeshDict,driveSettings} and "
-         "constant/triSurface/pores.stl (" + std::to_string(c["spheres"].get<std::size_t>()) + " spheres, " +
+         "constant/triSurface/pores.stl (" + solid + ", " +
          std::to_string(c["triangles"].get<std::size_t>()) + " triangles); drive " + c["drive"].get<std::string>() +
          "; locationInMesh (" + formatNumber(c["locationInMesh"][0].get<double>(), 4) + " " +
          formatNumber(c["locationInMesh"][1].get<double>(), 4) + " " + formatNumber(c["locationInMesh"][2].get<double>(), 4) +

@@ -1,4 +1,5 @@
-// Reading and checking system/poreMeshDict (keys documented in PoreMesh.hpp).
+// Reading and checking system/poreMeshDict (keys documented in PoreMesh.hpp): a packing case,
+// or a closed STL surface with its bounds.
 #include "packfoam/core/Error.hpp"
 #include "packfoam/core/Log.hpp"
 #include "packfoam/foam/PoreMesh.hpp"
@@ -64,8 +65,30 @@ PoreMeshSettings readPoreMeshSettings(const Dictionary& dict)
     s.flowRateTolerance = dict.getScalarOr("flowRateTolerance", 1e-6, Range{0, 1e-2, true, false});
     s.flowRateWindow = static_cast<int>(dict.getIntOr("flowRateWindow", 100, Range::closed(10, 10000)));
     s.maxIterations = static_cast<int>(dict.getIntOr("maxIterations", 20000, Range::closed(100, 1e6)));
+    if (auto surface = dict.findWord("surface")) {
+        s.surface = *surface;
+        if (!dict.found("bounds"))
+            dict.fail("surface", "\"" + *surface + "\" needs the box it fills: add bounds ((x0 y0 z0) (x1 y1 z1)); in metres.");
+        const auto rows = dict.getTable("bounds", 3);
+        if (rows.size() != 2)
+            dict.fail("bounds", "has " + std::to_string(rows.size()) + " points; give two corners, ((x0 y0 z0) (x1 y1 z1)).");
+        for (int a = 0; a < 3; ++a) {
+            s.boundsLower[a] = rows[0][static_cast<std::size_t>(a)];
+            s.boundsUpper[a] = rows[1][static_cast<std::size_t>(a)];
+            if (!(s.boundsUpper[a] > s.boundsLower[a]))
+                dict.fail("bounds", std::string("upper corner ") + char('x' + a) + " = " + formatNumber(s.boundsUpper[a]) +
+                                        " is not above the lower " + formatNumber(s.boundsLower[a]) +
+                                        "; give the lower corner first, then the upper one.");
+        }
+        if (s.contacts != Contacts::raw)
+            dict.fail("contacts", "scales sphere radii and has no meaning for a surface; remove it or use contacts raw.");
+        if (dict.found("sphereRefinement"))
+            warning(dict.where("sphereRefinement") + ": sphereRefinement is ignored: the surface is meshed as given.");
+    } else if (dict.found("bounds")) {
+        warning(dict.where("bounds") + ": bounds is ignored: it sets the box of a surface case only.");
+    }
     dict.warnUnused({"flowDirection", "sides", "drive", "background", "surfaceLevel", "contacts", "buffer",
-                     "sphereRefinement", "flowRateTolerance", "flowRateWindow", "maxIterations"});
+                     "sphereRefinement", "flowRateTolerance", "flowRateWindow", "maxIterations", "surface", "bounds"});
     return s;
 }
 

@@ -1,6 +1,8 @@
-// The pore space of a packing on a voxel grid: connected fluid regions (6-connected, wrapping
-// on cyclic axes) and a locationInMesh in the largest region that connects inlet to outlet,
-// at the sampled point farthest from every sphere and face (snappyHexMesh keeps that region).
+// The pore space of a packing or any voxelised solid: connected fluid regions (6-connected,
+// wrapping on cyclic axes) and a locationInMesh in the largest region that connects inlet to
+// outlet, at the sampled point farthest from the solid and the faces (snappyHexMesh keeps that
+// region). Distances to a voxel solid: the exact squared distance transform of Felzenszwalb &
+// Huttenlocher (2012), one 1-D lower-envelope pass per axis.
 #include "packfoam/core/Error.hpp"
 #include "packfoam/core/Log.hpp"
 #include "packfoam/foam/PoreMesh.hpp"
@@ -20,26 +22,88 @@ double sphereClearance(const Packing& packing, const Vec3& p)
     return best;
 }
 
+namespace {
+
+constexpr double farAway = 1e20; // squared distance of a line without solid (finite: no inf - inf)
+
+/// 1-D squared distance transform: d[q] = min_p (q - p)^2 + f[p] (Felzenszwalb & Huttenlocher
+/// 2012, Algorithm 1); v, z are work arrays of n and n + 1 entries.
+void distance1d(const std::vector<double>& f, std::vector<double>& d, std::vector<int>& v, std::vector<double>& z)
+{
+    const int n = static_cast<int>(f.size());
+    auto at = [](int i) { return static_cast<std::size_t>(i); };
+    int k = 0;
+    v[0] = 0;
+    z[0] = -std::numeric_limits<double>::infinity();
+    z[1] = std::numeric_limits<double>::infinity();
+    auto meet = [&](int q, int p) { return ((f[at(q)] + double(q) * q) - (f[at(p)] + double(p) * p)) / (2.0 * (q - p)); };
+    for (int q = 1; q < n; ++q) {
+        double x = meet(q, v[at(k)]);
+        while (k > 0 && x <= z[at(k)]) {
+            --k;
+            x = meet(q, v[at(k)]);
+        }
+        ++k;
+        v[at(k)] = q;
+        z[at(k)] = x;
+        z[at(k) + 1] = std::numeric_limits<double>::infinity();
+    }
+    k = 0;
+    for (int q = 0; q < n; ++q) {
+        while (z[at(k) + 1] < q) ++k;
+        const double dq = q - v[at(k)];
+        d[at(q)] = dq * dq + f[at(v[at(k)])];
+    }
+}
+
+/// Squared distance [cells^2] from every cell centre to the nearest solid cell centre; a
+/// wrapping axis sees the solid across its faces (the line is transformed as three copies).
+std::vector<double> squaredDistanceToSolid(const VoxelGrid& grid, std::array<bool, 3> wrap)
+{
+    const std::array<int, 3> n = grid.cells;
+    std::vector<double> dist(grid.cellCount());
+    for (std::size_t c = 0; c < dist.size(); ++c) dist[c] = grid.solid[c] ? 0.0 : farAway;
+    for (int a = 0; a < 3; ++a) {
+        const int b = (a + 1) % 3, c = (a + 2) % 3;
+        const int copies = wrap[a] && n[a] > 1 ? 3 : 1;
+        const int len = copies * n[a];
+        std::vector<double> f(static_cast<std::size_t>(len)), d(f.size()), z(f.size() + 1);
+        std::vector<int> v(f.size());
+        std::array<int, 3> ijk{};
+        for (ijk[c] = 0; ijk[c] < n[c]; ++ijk[c])
+            for (ijk[b] = 0; ijk[b] < n[b]; ++ijk[b]) {
+                for (int q = 0; q < len; ++q) {
+                    ijk[a] = q % n[a];
+                    f[static_cast<std::size_t>(q)] = dist[grid.index(ijk[0], ijk[1], ijk[2])];
+                }
+                distance1d(f, d, v, z);
+                const int offset = copies == 3 ? n[a] : 0;
+                for (int q = 0; q < n[a]; ++q) {
+                    ijk[a] = q;
+                    dist[grid.index(ijk[0], ijk[1], ijk[2])] = std::min(d[static_cast<std::size_t>(q + offset)], farAway);
+                }
+            }
+    }
+    return dist;
+}
+
+} // namespace
+
 PoreSpace analysePoreSpace(const Packing& packing, std::array<bool, 3> wrap, int flowAxis, int resolution)
 {
     const Box& box = packing.box;
     const double longest = std::max({box.length.x, box.length.y, box.length.z});
-    PoreSpace result;
-    result.voxelSize = longest / resolution;
-    const double h = result.voxelSize;
-    std::array<int, 3> n{};
-    for (int a = 0; a < 3; ++a) n[a] = std::max(1, static_cast<int>(std::lround(box.length[a] / h)));
-    result.voxels = n;
-    const std::size_t total = static_cast<std::size_t>(n[0]) * n[1] * n[2];
-    auto index = [&](int i, int j, int k) { return (static_cast<std::size_t>(k) * n[1] + j) * n[0] + i; };
+    const double h = longest / resolution;
+    VoxelGrid grid;
+    grid.spacing = h;
+    for (int a = 0; a < 3; ++a) grid.cells[static_cast<std::size_t>(a)] = std::max(1, static_cast<int>(std::lround(box.length[a] / h)));
+    const std::array<int, 3> n = grid.cells;
+    grid.solid.assign(grid.cellCount(), 0);
     auto centre = [&](int i, int j, int k) {
         return Vec3{(i + 0.5) * box.length.x / n[0], (j + 0.5) * box.length.y / n[1], (k + 0.5) * box.length.z / n[2]};
     };
 
     // Solid voxels: centre inside a sphere or a periodic image of it.
-    constexpr std::int32_t solid = -2;
-    constexpr std::int32_t unlabelled = -1;
-    std::vector<std::int32_t> label(total, unlabelled);
     for (const auto& s : packing.spheres) {
         std::array<int, 3> lo{}, hi{};
         for (int a = 0; a < 3; ++a) {
@@ -56,9 +120,37 @@ PoreSpace analysePoreSpace(const Packing& packing, std::array<bool, 3> wrap, int
                     if (dot(d, d) >= r2) continue;
                     std::array<int, 3> w{i, j, k};
                     for (int a = 0; a < 3; ++a) w[a] = ((w[a] % n[a]) + n[a]) % n[a];
-                    label[index(w[0], w[1], w[2])] = solid;
+                    grid.solid[grid.index(w[0], w[1], w[2])] = 1;
                 }
     }
+    // The exact distance to the spheres, on a sample whose size keeps the cost bounded.
+    const std::size_t work = std::max<std::size_t>(packing.spheres.size(), 1);
+    const std::size_t maxCandidates = std::clamp<std::size_t>(50'000'000 / work, 500, 20000);
+    return analysePoreSpace(grid, box, wrap, flowAxis, [&](const Vec3& p) { return sphereClearance(packing, p); },
+                            maxCandidates);
+}
+
+PoreSpace analysePoreSpace(const VoxelGrid& grid, const Box& box, std::array<bool, 3> wrap, int flowAxis,
+                           const ClearanceFunction& clearance, std::size_t maxCandidates)
+{
+    PoreSpace result;
+    const std::array<int, 3> n = grid.cells;
+    result.voxels = n;
+    result.voxelSize = grid.spacing;
+    const double h = grid.spacing;
+    const std::size_t total = grid.cellCount();
+    if (grid.solid.size() != total || total == 0)
+        throw InputError("analysePoreSpace: the voxel grid holds " + std::to_string(grid.solid.size()) + " values for " +
+                         std::to_string(total) + " cells.");
+    auto centre = [&](int i, int j, int k) {
+        return Vec3{(i + 0.5) * box.length.x / n[0], (j + 0.5) * box.length.y / n[1], (k + 0.5) * box.length.z / n[2]};
+    };
+
+    constexpr std::int32_t solid = -2;
+    constexpr std::int32_t unlabelled = -1;
+    std::vector<std::int32_t> label(total, unlabelled);
+    for (std::size_t c = 0; c < total; ++c)
+        if (grid.solid[c]) label[c] = solid;
 
     // Connected components by breadth-first search.
     std::vector<std::size_t> size;
@@ -86,7 +178,7 @@ PoreSpace analysePoreSpace(const Packing& packing, std::array<bool, 3> wrap, int
                         if (!wrap[a] || n[a] == 1) continue;
                         m[a] = (m[a] + n[a]) % n[a];
                     }
-                    const std::size_t u = index(m[0], m[1], m[2]);
+                    const std::size_t u = grid.index(m[0], m[1], m[2]);
                     if (label[u] != unlabelled) continue;
                     label[u] = id;
                     queue.push_back(u);
@@ -95,8 +187,8 @@ PoreSpace analysePoreSpace(const Packing& packing, std::array<bool, 3> wrap, int
     }
     result.components = static_cast<int>(size.size());
     if (size.empty())
-        throw InputError("the packing leaves no pore space that a voxel of " + formatNumber(h) +
-                         " resolves: there is nothing to mesh; check the radii in packing.csv.");
+        throw InputError("the solid leaves no pore space that a voxel of " + formatNumber(h) +
+                         " resolves: there is nothing to mesh; check the radii in packing.csv or the surface.");
 
     std::size_t fluid = 0;
     int chosen = -1;
@@ -107,19 +199,21 @@ PoreSpace analysePoreSpace(const Packing& packing, std::array<bool, 3> wrap, int
     }
     result.percolates = chosen >= 0;
     if (chosen < 0) {
-        throw InputError("the pore space of the packing does not connect the inlet to the outlet along the flow "
+        throw InputError("the pore space does not connect the inlet to the outlet along the flow "
                          "direction (" + std::to_string(size.size()) + " separate fluid regions at voxel size " +
-                         formatNumber(h) + "): no flow is possible; choose another flowDirection or packing.");
+                         formatNumber(h) + "): no flow is possible; choose another flowDirection, packing or surface.");
     }
     const std::size_t chosenSize = size[static_cast<std::size_t>(chosen)];
     result.largestFraction = static_cast<double>(chosenSize) / fluid;
     result.pocketFraction = static_cast<double>(fluid - chosenSize) / total;
 
+    result.porosity = static_cast<double>(fluid) / static_cast<double>(total);
+
     // Candidate points: a deterministic sample of the chosen region's voxel centres, each
     // shifted by an odd fraction of a voxel so that it never lies on a background-mesh face.
-    const std::size_t work = std::max<std::size_t>(packing.spheres.size(), 1);
-    const std::size_t maxCandidates = std::clamp<std::size_t>(50'000'000 / work, 500, 20000);
-    const std::size_t stride = std::max<std::size_t>(1, chosenSize / maxCandidates);
+    std::vector<double> distance2;
+    if (!clearance) distance2 = squaredDistanceToSolid(grid, wrap);
+    const std::size_t stride = std::max<std::size_t>(1, chosenSize / std::max<std::size_t>(1, maxCandidates));
     double bestClearance = -std::numeric_limits<double>::infinity();
     std::size_t seen = 0;
     for (std::size_t v = 0; v < total; ++v) {
@@ -128,7 +222,7 @@ PoreSpace analysePoreSpace(const Packing& packing, std::array<bool, 3> wrap, int
         const int i = static_cast<int>(v % n[0]), j = static_cast<int>((v / n[0]) % n[1]),
                   k = static_cast<int>(v / (static_cast<std::size_t>(n[0]) * n[1]));
         const Vec3 p = centre(i, j, k) + Vec3{0.0731 * h, 0.0417 * h, 0.0293 * h};
-        double c = sphereClearance(packing, p);
+        double c = clearance ? clearance(p) : (std::sqrt(distance2[v]) - 0.5) * h;
         for (int a = 0; a < 3; ++a)
             if (!wrap[a]) c = std::min({c, p[a], box.length[a] - p[a]});
         if (c > bestClearance) {
@@ -138,8 +232,9 @@ PoreSpace analysePoreSpace(const Packing& packing, std::array<bool, 3> wrap, int
     }
     result.clearance = bestClearance;
     if (!(bestClearance > 0))
-        throw NumericalError("no point of the largest pore lies outside every sphere (clearance " +
-                             formatNumber(bestClearance) + "); the packing's spheres may overlap everywhere.");
+        throw NumericalError("no point of the largest pore lies clear of the solid (clearance " +
+                             formatNumber(bestClearance) + "); the spheres may overlap everywhere, or the surface's "
+                             "pores are narrower than the voxels.");
     return result;
 }
 

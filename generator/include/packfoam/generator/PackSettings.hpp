@@ -7,6 +7,7 @@
 #include "packfoam/generator/PositionDensity.hpp"
 #include "packfoam/generator/SizeDistribution.hpp"
 
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 
@@ -30,6 +31,12 @@ struct DensifyCoeffs {
 
 enum class PackMethod { CompactFilter, Densify };
 
+/// Whether the report carries the pore network (pores::poreNetworkSummary, ~3 s per 10^4 spheres).
+enum class PoreNetworkMode { Auto, Yes, No };
+
+/// Largest packing for which `poreNetwork auto` computes the network.
+inline constexpr std::size_t maxAutoPoreNetworkSpheres = 20000;
+
 struct PackSettings {
     Box box;                             ///< domain [m], periodic axes
     double scale = 1;                    ///< length unit of the dictionary [m]
@@ -43,6 +50,8 @@ struct PackSettings {
     std::optional<int> voxels;           ///< voxel image with this many cells along the longest edge
     std::optional<bool> writeStl;        ///< absent (auto): write unless the surface is huge
     int stlRefinement = 2;               ///< icosphere subdivisions (20·4^n triangles per sphere)
+    PoreNetworkMode poreNetwork = PoreNetworkMode::Auto; ///< pore network in the report
+    int flowAxis = 2;                    ///< axis of the network's transport figures (0 x, 1 y, 2 z)
 };
 
 /// Reads and checks a packDict; throws InputError naming file:line, key, value and the fix.

@@ -17,7 +17,11 @@ namespace packfoam {
 /// coordination number. `generation` (method, timings, compaction figures) is copied in.
 Json packingReport(const Packing& packing, const PackSettings& settings, const Json& generation);
 
-/// report.md: the same figures as tables for a reader.
+/// report.md: the same figures as tables for a reader, the report's "poreNetwork" last.
 std::string reportMarkdown(const Json& report);
+
+/// report.md's pore-network section: the definitions of r_min, r_max, tortuosity and kappaHat
+/// and their values, or why the network was not computed (`network` null or "computed": false).
+std::string poreNetworkMarkdown(const Json& network);
 
 } // namespace packfoam

@@ -1,5 +1,5 @@
 // lbmPermeability's library side: reads system/lbmDict, voxelises constant/packing.csv (or reads
-// a voxel image), picks a Stokes-regime forcing, solves and writes permeability.json and fields;
+// a voxel image, or voxelises a closed STL through a callback the app supplies), picks a Stokes-regime forcing, solves and writes permeability.json and fields;
 // stops on SIGINT with a checkpoint. Follows the seed paper's Section 5 set-up (D3Q19, flow in
 // z, walls on the sides, pressure inlet/outlet).
 #pragma once
@@ -11,6 +11,7 @@
 #include "packfoam/lbm/Solver.hpp"
 
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -23,6 +24,9 @@ struct LbmSettings {
     std::optional<std::filesystem::path> image;
     std::array<int, 3> imageCells{0, 0, 0}; ///< dims of a raw image
     double voxelSize = 0;                   ///< [m], raw image
+    /// A closed STL surface as the solid instead of the packing (staircase walls).
+    std::optional<std::filesystem::path> surface;
+    Vec3 boundsLower, boundsUpper;          ///< the surface's box [m]
     /// boundary cli | bouzidi at the exact sphere cuts; nullopt = halfway (staircase)
     std::optional<WallInterpolation> interpolation = WallInterpolation::Central;
     int resolution = 64;
@@ -57,6 +61,12 @@ PermeabilityResult computePermeability(const VoxelGrid& image, const LbmSettings
 /// The permeability.json contents of a result.
 Json permeabilityJson(const PermeabilityResult& result, const LbmSettings& settings);
 
+/// Reads, checks (closed, oriented, not self-intersecting) and voxelises a closed STL in the box
+/// [lower, upper] [m] with `resolution` cells along its longest edge; the cells start at `lower`.
+/// The app passes pores' voxeliseSurface, so that this library does not link CGAL.
+using SurfaceVoxeliser = std::function<VoxelGrid(const std::filesystem::path& stl, const Vec3& lower,
+                                                 const Vec3& upper, int resolution)>;
+
 enum class RunOutcome { Finished, Interrupted };
 
 /// Asks a running runLbmPermeability to stop at its next check (what SIGINT does).
@@ -64,7 +74,9 @@ void requestStop();
 
 /// The app: -case DIR [-dict FILE] [-restart]; writes postProcessing/lbmPermeability/. On SIGINT
 /// it stops at the next check, writes checkpoint.bin and a result marked not converged and
-/// interrupted; `restart` continues from that checkpoint.
-RunOutcome runLbmPermeability(const CaseOptions& options, bool restart = false);
+/// interrupted; `restart` continues from that checkpoint. `voxeliseSurface` serves the lbmDict
+/// key `surface`; without it a surface case is an InputError.
+RunOutcome runLbmPermeability(const CaseOptions& options, bool restart = false,
+                              const SurfaceVoxeliser& voxeliseSurface = {});
 
 } // namespace packfoam::lbm

@@ -1,15 +1,21 @@
-// poreMesh: from constant/packing.csv and system/poreMeshDict to a complete OpenFOAM case
-// for Stokes flow through the pore space (pores.stl, blockMeshDict, snappyHexMeshDict, the
-// foamCase/ template), the choice of locationInMesh, the meshing runs and the mesh-loss report.
+// poreMesh: from constant/packing.csv (or a closed STL surface) and system/poreMeshDict to a
+// complete OpenFOAM case for Stokes flow through the pore space (pores.stl, blockMeshDict,
+// snappyHexMeshDict, the foamCase/ template), the choice of locationInMesh from a voxelisation
+// of the solid, the meshing runs and the mesh-loss report against the voxel porosity.
 #pragma once
 
 #include "packfoam/core/AppArgs.hpp"
 #include "packfoam/core/Dictionary.hpp"
 #include "packfoam/core/Json.hpp"
 #include "packfoam/core/Packing.hpp"
+#include "packfoam/core/StlWriter.hpp"
+#include "packfoam/core/Voxeliser.hpp"
 
 #include <array>
+#include <cstddef>
+#include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -40,6 +46,11 @@ enum class Contacts { raw, shrink, grow };
 ///                                            value; the change over the window is ~10x that
 ///   flowRateWindow integer in [10, 10000]    default 100
 ///   maxIterations  integer in [100, 1e6]     simpleFoam's cap; default 20000
+///   surface        path                      a closed STL as the solid instead of the packing,
+///                                            relative to the case; needs bounds; no default
+///   bounds         ((x0 y0 z0) (x1 y1 z1))   [m] the box of a surface case; its periodic
+///                                            axes are those that sides cyclic / drive bodyForce
+///                                            join (drive defaults to pressure there)
 struct PoreMeshSettings {
     int flowAxis = 2;
     Sides sides = Sides::wall;
@@ -53,6 +64,8 @@ struct PoreMeshSettings {
     double flowRateTolerance = 1e-6;
     int flowRateWindow = 100;
     int maxIterations = 20000;
+    std::optional<std::filesystem::path> surface; ///< closed STL instead of the packing
+    Vec3 boundsLower, boundsUpper;  ///< [m], with surface
     std::string source = "poreMeshDict"; ///< file name for messages
 };
 
@@ -69,7 +82,11 @@ struct PoreSpace {
     bool percolates = false;           ///< the largest region touches the inlet and the outlet face
     Vec3 location;                     ///< chosen point: in the largest region, outside every sphere
     double clearance = 0;              ///< distance from location to the nearest sphere or face
+    double porosity = 0;               ///< fluid voxels / all voxels (pockets included)
 };
+
+/// Distance from a point to the solid (negative inside); see analysePoreSpace.
+using ClearanceFunction = std::function<double(const Vec3&)>;
 
 /// The effective packing poreMesh meshes: radii times the contact factor.
 Packing effectivePacking(const Packing& packing, const PoreMeshSettings& settings);
@@ -78,6 +95,14 @@ Packing effectivePacking(const Packing& packing, const PoreMeshSettings& setting
 /// fluid regions and picks locationInMesh in the largest one at the point of largest clearance
 /// among a deterministic sample; `wrap` says which axes connect through periodic faces.
 PoreSpace analysePoreSpace(const Packing& packing, std::array<bool, 3> wrap, int flowAxis, int resolution);
+
+/// The same on any voxelised solid `grid` covering `box` from the origin (cell centres at
+/// (i+1/2) L_i / n_i): the largest region joining the inlet and outlet faces, and in it the
+/// sampled point (at most `maxCandidates` of its voxels) farthest from the solid and from the
+/// faces that do not wrap. `clearance` measures the distance to the solid; empty: the exact
+/// Euclidean distance transform of the voxels (to the nearest solid cell centre, less half a cell).
+PoreSpace analysePoreSpace(const VoxelGrid& grid, const Box& box, std::array<bool, 3> wrap, int flowAxis,
+                           const ClearanceFunction& clearance = {}, std::size_t maxCandidates = SIZE_MAX);
 
 /// Distance from p to the nearest sphere surface (negative inside a sphere), minimum image
 /// on periodic axes.
@@ -104,12 +129,34 @@ struct CaseGeometry {
 /// Computes the mesh box, cell counts, drive and the stopping scale for a packing.
 CaseGeometry caseGeometry(const Packing& packing, const PoreMeshSettings& settings);
 
+/// A closed STL surface as the solid (poreMeshDict keys surface and bounds).
+struct SurfaceSolid {
+    TriangleMesh mesh;   ///< shifted so that the box starts at the origin [m]
+    Box box;             ///< the bounds' edges; periodic where sides cyclic / drive bodyForce join
+    Vec3 lower;          ///< the bounds' lower corner [m]
+    std::string source;  ///< the STL file, for messages
+};
+
+/// Reads settings.surface (relative to caseDir) and checks that it is closed, consistently wound
+/// and free of self-intersections (pores::checkClosedSurface); InputError naming the file.
+SurfaceSolid readSurfaceSolid(const std::filesystem::path& caseDir, const PoreMeshSettings& settings);
+
+/// The case geometry of a surface: as for a packing, with the solid volume from `voxels` (the
+/// surface voxelised over the box) and d = 6 V_s / S for the Kozeny-Carman stopping scale.
+CaseGeometry caseGeometry(const SurfaceSolid& solid, const VoxelGrid& voxels, const PoreMeshSettings& settings);
+
 /// Writes the complete case into caseDir: the template (0.orig, 0, constant, system) from
 /// `templateDir`, constant/triSurface/pores.stl, system/{blockMeshDict, snappyHexMeshDict,
 /// driveSettings, decomposeParDict}, system/packingFaces with buffers, constant/fvOptions for
 /// a body force, and
 /// postProcessing/poreMesh/case.json (what foamPermeability reads). Returns case.json's content.
 Json writePoreMeshCase(const std::filesystem::path& caseDir, const Packing& packing,
+                       const PoreMeshSettings& settings, const std::filesystem::path& templateDir,
+                       int ranks = 1);
+
+/// writePoreMeshCase for a closed STL: its voxelisation gives locationInMesh and the voxel
+/// porosity of the loss check; pores.stl is the user's surface in mesh units.
+Json writePoreMeshCase(const std::filesystem::path& caseDir, const SurfaceSolid& solid,
                        const PoreMeshSettings& settings, const std::filesystem::path& templateDir,
                        int ranks = 1);
 
@@ -128,8 +175,8 @@ CheckMeshSummary parseCheckMeshLog(const std::string& text);
 /// Runs blockMesh, snappyHexMesh -overwrite and checkMesh in the case (log.<app> each); with
 /// ranks > 1 snappyHexMesh runs on that many MPI ranks (decomposePar, method simple; mpirun;
 /// reconstructParMesh -constant), so constant/polyMesh holds the whole mesh either way. Throws if a step fails, if the mesh has several
-/// regions, if checkMesh rejects it, or if its fluid volume is far from the packing's
-/// porosity (the locationInMesh trap). Returns the report, also written to
+/// regions, if checkMesh rejects it, or if its fluid volume is far from the voxel porosity of
+/// the solid (the locationInMesh trap). Returns the report, also written to
 /// postProcessing/poreMesh/mesh.json.
 Json runPoreMeshing(const std::filesystem::path& caseDir, int ranks = 1);
 

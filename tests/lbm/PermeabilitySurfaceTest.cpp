@@ -1,0 +1,176 @@
+// Tests of the closed-STL input of lbm/src/Permeability.cpp and lbm/apps/lbmPermeability.cpp:
+// the lbmDict keys surface and bounds and their errors, the voxeliser callback, and the app on an
+// icosphere STL against the same sphere as a packing on the staircase (Zick & Homsy's c = 0.216).
+#include "packfoam/lbm/Permeability.hpp"
+
+#include "packfoam/core/AtomicFile.hpp"
+#include "packfoam/core/Error.hpp"
+#include "packfoam/core/Json.hpp"
+#include "packfoam/core/StlWriter.hpp"
+#include "packfoam/core/Voxeliser.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+using namespace packfoam;
+using namespace packfoam::lbm;
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double edge = 1e-3;
+// c = 4/3 pi a^3 / L^3 = 0.216 (Zick & Homsy 1982, Table 2).
+const double radius = edge * std::cbrt(0.216 * 3 / (4 * std::numbers::pi));
+
+Dictionary dict(const std::string& text) { return Dictionary::parse(text, "lbmDict"); }
+
+std::string errorOf(const std::string& text)
+{
+    try {
+        readLbmSettings(dict(text));
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    return "no InputError";
+}
+
+std::string readText(const fs::path& file)
+{
+    std::ifstream in(file);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+Packing unitCell()
+{
+    Packing p;
+    p.box.length = {edge, edge, edge};
+    p.box.periodic = {true, true, true};
+    p.spheres.push_back({{edge / 2, edge / 2, edge / 2}, radius});
+    return p;
+}
+
+const char* staircase = "resolution 20; boundary halfway; drive bodyForce; sides periodic; writeFields false;\n";
+
+class SurfaceCase : public ::testing::Test {
+protected:
+    void SetUp() override
+    {
+        dir_ = fs::temp_directory_path() /
+               ("lbmSurface_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+        fs::remove_all(dir_);
+    }
+    void TearDown() override { fs::remove_all(dir_); }
+    /// Runs the app on the case; returns its exit code, the log in log_.
+    int runApp(const std::string& lbmDict)
+    {
+        writeTextFile(dir_ / "system/lbmDict", lbmDict);
+        const fs::path log = dir_ / "log";
+        const std::string cmd = (fs::path(PACKFOAM_BIN_DIR) / "lbmPermeability").string() + " -case " + dir_.string() +
+                                " > " + log.string() + " 2>&1";
+        const int rc = std::system(cmd.c_str());
+        log_ = readText(log);
+        return rc;
+    }
+    Json result() const { return readJson(dir_ / "postProcessing/lbmPermeability/permeability.json"); }
+    void skipWithoutApp()
+    {
+        if (!fs::exists(fs::path(PACKFOAM_BIN_DIR) / "lbmPermeability"))
+            GTEST_SKIP() << "lbmPermeability is not built; build that target";
+    }
+    fs::path dir_;
+    std::string log_;
+};
+
+} // namespace
+
+TEST(LbmSurfaceSettings, ReadsSurfaceAndBounds)
+{
+    const LbmSettings s = readLbmSettings(
+        dict("surface \"constant/triSurface/solid.stl\"; bounds ((0 -1e-3 0) (2e-3 1e-3 1e-3)); resolution 32;"));
+    ASSERT_TRUE(s.surface);
+    EXPECT_EQ(s.surface->string(), "constant/triSurface/solid.stl");
+    EXPECT_DOUBLE_EQ(s.boundsLower.y, -1e-3);
+    EXPECT_DOUBLE_EQ(s.boundsUpper.x, 2e-3);
+    EXPECT_EQ(s.resolution, 32);
+    EXPECT_FALSE(s.interpolation); // staircase: halfway bounce-back
+    EXPECT_EQ(permeabilityJson({}, s)["surface"].get<std::string>(), "constant/triSurface/solid.stl");
+}
+
+TEST(LbmSurfaceSettings, RefusesAmbiguousOrIncompleteInput)
+{
+    const std::string b = "bounds ((0 0 0) (1 1 1));";
+    EXPECT_THAT(errorOf("surface a.stl; packing p.csv; " + b), HasSubstr("packing are both given"));
+    EXPECT_THAT(errorOf("surface a.stl; image v.vti; " + b), HasSubstr("image are both given"));
+    EXPECT_THAT(errorOf("surface a.stl;"), HasSubstr("bounds ((x0 y0 z0) (x1 y1 z1))"));
+    EXPECT_THAT(errorOf("surface a.stl; bounds ((0 0 0) (1 0 1));"), HasSubstr("lbmDict:1: bounds"));
+    EXPECT_THAT(errorOf("surface a.stl; bounds ((0 0 0));"), HasSubstr("two corners"));
+    EXPECT_THAT(errorOf("surface a.stl; boundary cli; " + b), HasSubstr("use boundary halfway"));
+}
+
+TEST_F(SurfaceCase, TheLibraryHandsSurfaceBoundsAndResolutionToTheVoxeliser)
+{
+    writeTextFile(dir_ / "system/lbmDict", std::string(staircase) + "surface \"solid.stl\"; bounds ((0 0 0) (1e-3 1e-3 1e-3));");
+    CaseOptions o;
+    o.caseDir = dir_;
+    fs::path seen;
+    int seenResolution = 0;
+    const SurfaceVoxeliser fake = [&](const fs::path& stl, const Vec3& lower, const Vec3& upper, int resolution) {
+        seen = stl;
+        seenResolution = resolution;
+        EXPECT_DOUBLE_EQ(lower.x, 0);
+        EXPECT_DOUBLE_EQ(upper.z, 1e-3);
+        return voxelise(unitCell(), resolution);
+    };
+    runLbmPermeability(o, false, fake);
+    EXPECT_EQ(seen, dir_ / "solid.stl");
+    EXPECT_EQ(seenResolution, 20);
+    EXPECT_GT(result()["permeability"].get<double>(), 0);
+    EXPECT_THROW(runLbmPermeability(o), InputError); // no voxeliser: a clear error, not a crash
+}
+
+TEST_F(SurfaceCase, StlGivesThePackingsStaircasePermeability)
+{
+    skipWithoutApp();
+    writePackingCsv(dir_ / "constant/packing.csv", unitCell());
+    ASSERT_EQ(runApp(staircase), 0) << log_;
+    const Json spheres = result();
+
+    // The same sphere as a closed icosphere of 1280 facets, in a box shifted away from the
+    // origin (bounds move with it), so that the app's translation is exercised too.
+    const Vec3 shift{2e-3, -1e-3, 0.5e-3};
+    writeStlBinary(dir_ / "constant/triSurface/solid.stl", sphereMesh(Vec3{edge / 2, edge / 2, edge / 2} + shift, radius, 3),
+                   "solid");
+    const std::string bounds = "bounds ((2e-3 -1e-3 0.5e-3) (3e-3 0 1.5e-3));";
+    ASSERT_EQ(runApp(std::string(staircase) + "surface \"constant/triSurface/solid.stl\";" + bounds), 0) << log_;
+    const Json stl = result();
+    EXPECT_EQ(stl["cells"], spheres["cells"]);
+    // The facets lie within 0.3 % of the radius (0.03 cells here) of the sphere: at most a few
+    // cell centres change sides, so porosity and k agree to well under a percent.
+    const double cell = 1.0 / 8000;
+    EXPECT_NEAR(stl["porosity"].get<double>(), spheres["porosity"].get<double>(), 8 * cell);
+    const double k = spheres["permeability"].get<double>();
+    EXPECT_GT(k, 0);
+    EXPECT_NEAR(stl["permeability"].get<double>(), k, 0.01 * k);
+}
+
+TEST_F(SurfaceCase, AnOpenStlIsRefusedNamingTheFile)
+{
+    skipWithoutApp();
+    TriangleMesh open = sphereMesh(Vec3{edge / 2, edge / 2, edge / 2}, radius, 2);
+    open.triangles.pop_back();
+    writeStlBinary(dir_ / "constant/triSurface/open.stl", open, "open");
+    EXPECT_NE(runApp(std::string(staircase) + "surface \"constant/triSurface/open.stl\"; bounds ((0 0 0) (1e-3 1e-3 1e-3));"), 0);
+    EXPECT_THAT(log_, HasSubstr("open.stl"));
+    EXPECT_THAT(log_, HasSubstr("open"));
+    EXPECT_FALSE(fs::exists(dir_ / "postProcessing/lbmPermeability/permeability.json"));
+}
