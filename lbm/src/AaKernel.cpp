@@ -81,6 +81,7 @@ public:
             for (int q = 0; q < 18; ++q) s[q * ss + node] = slots[q * ss + node];
         }
         buildLinks(lattice);
+        buildRuns();
     }
 
     std::vector<double> state() const override
@@ -345,6 +346,7 @@ private:
         const std::int32_t* __restrict s = slots_.data();
         const std::size_t n = nodes_, fs = stride_, ss = slotStride_;
         const CollisionParameters<R> p = p_;
+        const std::uint32_t* __restrict runs = runs_.data();
         const std::size_t blocks = (n + block - 1) / block;
 #pragma omp parallel for schedule(static) if (n >= parallelNodes)
         for (std::size_t k = 0; k < blocks; ++k) {
@@ -364,7 +366,7 @@ private:
             }
             R d[19][block];
             if (width == block) {
-                gather<Odd, block>(f, s, begin, d);
+                gather<Odd, block>(f, s, begin, d, block, runs[k]);
             } else {
                 for (int q = 0; q < 19; ++q)
                     for (std::size_t l = width; l < block; ++l) d[q][l] = R(0); // idle lanes: rest state
@@ -374,7 +376,7 @@ private:
             collideTrtLanes<R, static_cast<int>(block)>(d, p);
             saveLinks(k, d);
             if (width == block)
-                scatter<Odd, block>(f, s, begin, d);
+                scatter<Odd, block>(f, s, begin, d, block, runs[k]);
             else
                 scatter<Odd, 0>(f, s, begin, d, width);
         }
@@ -382,9 +384,26 @@ private:
     }
 
     /// Reads block `begin`'s populations; W = block for a full block (constant trip count).
+    /// Bit q of runs_[k] is set when block k's AA targets along q are consecutive, as they are
+    /// wherever a block and its neighbours along q are all fluid: the odd half-step then moves
+    /// that population with plain vector loads and stores instead of a gather and a scatter.
+    void buildRuns()
+    {
+        const std::size_t blocks = (nodes_ + block - 1) / block;
+        runs_.assign(blocks, 0);
+        const std::int32_t* s = slots_.data();
+        for (std::size_t k = 0; k + 1 < blocks || (k < blocks && nodes_ % block == 0); ++k)
+            for (int q = 1; q < 19; ++q) {
+                const std::int32_t* t = &s[(q - 1) * slotStride_ + k * block];
+                bool run = true;
+                for (std::size_t l = 1; l < block && run; ++l) run = t[l] == t[0] + static_cast<std::int32_t>(l);
+                if (run) runs_[k] |= std::uint32_t{1} << q;
+            }
+    }
+
     template <bool Odd, std::size_t W>
     void gather(const R* __restrict f, const std::int32_t* __restrict s, std::size_t begin, R (&d)[19][block],
-                std::size_t width = W) const
+                std::size_t width = W, std::uint32_t runs = 0) const
     {
         const std::size_t lanes = W ? W : width, fs = stride_, ss = slotStride_;
 #pragma omp simd
@@ -393,6 +412,12 @@ private:
         for (int q = 1; q < 19; ++q) {
             if constexpr (Odd) {
                 const std::int32_t* from = &s[(D3Q19::opposite(q) - 1) * ss + begin];
+                if (W && (runs >> D3Q19::opposite(q) & 1u)) {
+                    const R* run = f + from[0];
+#pragma omp simd
+                    for (std::size_t l = 0; l < lanes; ++l) d[q][l] = run[l];
+                    continue;
+                }
 #pragma omp simd
                 for (std::size_t l = 0; l < lanes; ++l) d[q][l] = f[from[l]];
             } else {
@@ -404,7 +429,7 @@ private:
 
     template <bool Odd, std::size_t W>
     void scatter(R* __restrict f, const std::int32_t* __restrict s, std::size_t begin, const R (&d)[19][block],
-                 std::size_t width = W) const
+                 std::size_t width = W, std::uint32_t runs = 0) const
     {
         const std::size_t lanes = W ? W : width, fs = stride_, ss = slotStride_;
 #pragma omp simd
@@ -413,6 +438,12 @@ private:
         for (int q = 1; q < 19; ++q) {
             if constexpr (Odd) {
                 const std::int32_t* to = &s[(q - 1) * ss + begin];
+                if (W && (runs >> q & 1u)) {
+                    R* run = f + to[0];
+#pragma omp simd
+                    for (std::size_t l = 0; l < lanes; ++l) run[l] = d[q][l];
+                    continue;
+                }
 #pragma omp simd
                 for (std::size_t l = 0; l < lanes; ++l) f[to[l]] = d[q][l];
             } else {
@@ -428,6 +459,7 @@ private:
     CollisionParameters<R> p_;
     AlignedBuffer<R> f_;                ///< f_q - w_q of node n at [q * stride_ + n]
     AlignedBuffer<std::int32_t> slots_; ///< AA targets, [(q-1) * slotStride_ + n]
+    std::vector<std::uint32_t> runs_;   ///< per block: directions whose targets are consecutive
     LinkTable central_;                 ///< CLI links
     LinkTable general_;                 ///< Bouzidi links and density planes
     bool pending_ = false;              ///< links to close at the next gather (none before the first step or after setState)

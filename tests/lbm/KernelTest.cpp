@@ -105,6 +105,44 @@ INSTANTIATE_TEST_SUITE_P(Kernels, KernelTest,
                                                       WallInterpolation::Bouzidi}),
                          [](const auto& param) { return std::string(param.param.name); });
 
+TEST(AaKernel, MatchesReferenceWhereBlocksMoveAsRuns)
+{
+    // Long fluid rows: whole blocks of nodes whose targets are consecutive take the odd half-step's
+    // vector path, the rest (rows broken by solids and walls) its gathers; both must agree with the
+    // reference, in float and double, with CLI walls and density planes.
+    auto g = LatticeGeometry::empty({96, 5, 6}, {true, false, false});
+    std::mt19937 rng(3);
+    std::bernoulli_distribution solid(0.01);
+    for (auto& s : g.solid) s = solid(rng) ? 1 : 0;
+    std::uniform_real_distribution<double> delta(0.05, 0.95);
+    for (std::size_t c = 0; c < g.cellCount(); ++c) {
+        if (g.solid[c]) continue;
+        const auto p = g.coordinates(c);
+        for (int q = 1; q < 19; ++q) {
+            const auto m = g.neighbour(p[0], p[1], p[2], D3Q19::c[q]);
+            if (m && g.solid[*m]) g.wallCuts.push_back({c, q, delta(rng)});
+        }
+    }
+    g.pressurePlanes = PressurePlanes{2, 1e-4, -1e-4};
+    CollisionParameters<double> p;
+    p.omegaPlus = 1 / 0.9;
+    p.omegaMinus = trtOmegaMinus(0.9, 3.0 / 16);
+    p.force = {3e-5, 0, 1e-5};
+    const SparseLattice lattice(g);
+    for (bool single : {false, true}) {
+        auto reference = makeReferenceKernel(g, p);
+        auto fast = single ? makeAaKernel<float>(lattice, p) : makeAaKernel<double>(lattice, p);
+        reference->advance(30);
+        fast->advance(30);
+        const std::vector<double> a = reference->state(), b = fast->state();
+        double scale = 0;
+        for (double v : a) scale = std::max(scale, std::abs(v));
+        ASSERT_GT(scale, 1e-6);
+        for (std::size_t i = 0; i < a.size(); ++i)
+            ASSERT_NEAR(b[i], a[i], (single ? 1e-5 : 1e-12) * scale) << (single ? "float " : "double ") << i;
+    }
+}
+
 TEST(AaKernel, ConservesMassWithBounceBack)
 {
     const auto g = randomGeometry();
