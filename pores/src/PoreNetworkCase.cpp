@@ -10,6 +10,7 @@
 #include "packfoam/pores/PoreNetwork.hpp"
 
 #include <chrono>
+#include <optional>
 
 namespace packfoam::pores {
 
@@ -45,6 +46,27 @@ void runPoreNetwork(const CaseOptions& options)
     const PoreNetwork network = buildPoreNetwork(packing, networkOptions);
     const double buildTime = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     Json net = networkJson(network, settings.flowAxis);
+    // The LBM's flow tortuosity <|u|>/<u_flow> in place of the geodesic one, when lbmPermeability
+    // has run in this case (the seed paper's tau is "the shortest path of transport"; both are
+    // reported, with the LBM's k beside them).
+    const std::filesystem::path lbmFile = options.caseDir / "postProcessing" / "lbmPermeability" / "permeability.json";
+    if (std::filesystem::exists(lbmFile)) {
+        const Json lbm = readJson(lbmFile);
+        const auto number = [&](const char* key) {
+            const auto it = lbm.find(key);
+            return it != lbm.end() && it->is_number() ? std::optional<double>(it->get<double>()) : std::nullopt;
+        };
+        const auto tau = number("tortuosity"), kLbm = number("permeability");
+        if (tau && *tau >= 1 && net["rMin"].is_number()) {
+            net["lbmTortuosity"] = *tau;
+            net["kappaHatLbmTortuosity"] = kappaHat(net["rMin"].get<double>(), net["rMax"].get<double>(),
+                                                    network.porosity, *tau);
+            if (kLbm) net["lbmPermeability"] = *kLbm;
+            info("poreNetwork: LBM flow tortuosity " + formatNumber(*tau, 4) + " from " + lbmFile.string());
+        } else {
+            warning("poreNetwork: " + lbmFile.string() + " holds no usable tortuosity (>= 1); kappaHat uses the geodesic one only.");
+        }
+    }
     const double wallTime = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
     Json k;
@@ -62,6 +84,8 @@ void runPoreNetwork(const CaseOptions& options)
     k["rMax"] = net["rMax"];
     k["tortuosity"] = net["tortuosity"];
     k["kappaHat"] = net["kappaHat"];
+    for (const char* key : {"lbmTortuosity", "kappaHatLbmTortuosity", "lbmPermeability"})
+        if (net.contains(key)) k[key] = net[key];
     k["conductance"] = "Hagen-Poiseuille on the facet hydraulic radius, g = A Rh^2 / (2 mu L) (Chareyre et al. 2012)";
 
     const std::filesystem::path out = options.caseDir / "postProcessing" / "poreNetwork";

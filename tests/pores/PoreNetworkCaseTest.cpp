@@ -3,11 +3,13 @@
 #include "packfoam/core/Error.hpp"
 #include "packfoam/core/Json.hpp"
 #include "packfoam/core/Packing.hpp"
+#include "packfoam/pores/NetworkFlow.hpp"
 #include "packfoam/pores/PoreNetworkCase.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 
 using namespace packfoam;
@@ -48,6 +50,26 @@ TEST(PoreNetworkCase, WritesNetworkAndPermeabilityFiles)
     EXPECT_GT(k["permeability"].get<double>(), 0);
     EXPECT_TRUE(k["converged"].get<bool>());
     for (const char* key : {"porosity", "wallTime"}) EXPECT_TRUE(k.contains(key)) << key;
+}
+
+TEST(PoreNetworkCase, UsesTheLbmTortuosityWhenAnLbmRunIsThere)
+{
+    const auto dir = makeCase("lbm");
+    writeTextFile(dir / "postProcessing" / "lbmPermeability" / "permeability.json",
+                  "{\"method\": \"lbm\", \"permeability\": 1.9e-8, \"tortuosity\": 1.25}\n");
+    CaseOptions o;
+    o.caseDir = dir;
+    runPoreNetwork(o);
+    const Json net = readJson(dir / "postProcessing/poreNetwork/network.json");
+    ASSERT_TRUE(net.contains("kappaHatLbmTortuosity"));
+    EXPECT_DOUBLE_EQ(net["lbmTortuosity"].get<double>(), 1.25);
+    EXPECT_DOUBLE_EQ(net["lbmPermeability"].get<double>(), 1.9e-8);
+    const double expected = kappaHat(net["rMin"].get<double>(), net["rMax"].get<double>(),
+                                     readJson(dir / "postProcessing/poreNetwork/permeability.json")["porosity"].get<double>(), 1.25);
+    EXPECT_DOUBLE_EQ(net["kappaHatLbmTortuosity"].get<double>(), expected);
+    // A larger tortuosity lowers the estimate as tau^-2.44.
+    EXPECT_NEAR(net["kappaHatLbmTortuosity"].get<double>() / net["kappaHat"].get<double>(),
+                std::pow(net["tortuosity"].get<double>() / 1.25, 2.44), 1e-12);
 }
 
 TEST(PoreNetworkCase, BadFlowDirectionNamesTheLine)
