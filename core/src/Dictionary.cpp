@@ -547,6 +547,23 @@ std::vector<std::vector<double>> Dictionary::getTable(std::string_view key, std:
     return rows;
 }
 
+std::array<Vec3, 2> Dictionary::getCorners(std::string_view key) const
+{
+    const auto rows = getTable(key, 3);
+    if (rows.size() != 2)
+        fail(key, "has " + std::to_string(rows.size()) + " points; give two corners, ((x0 y0 z0) (x1 y1 z1)).");
+    std::array<Vec3, 2> corners;
+    for (int a = 0; a < 3; ++a) {
+        corners[0][a] = rows[0][static_cast<std::size_t>(a)];
+        corners[1][a] = rows[1][static_cast<std::size_t>(a)];
+        if (!(corners[1][a] > corners[0][a]))
+            fail(key, std::string("upper corner ") + char('x' + a) + " = " + formatNumber(corners[1][a]) +
+                          " is not above the lower " + formatNumber(corners[0][a]) +
+                          "; give the lower corner first, then the upper one.");
+    }
+    return corners;
+}
+
 namespace {
 std::size_t editDistance(std::string_view a, std::string_view b)
 {

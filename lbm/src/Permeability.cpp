@@ -62,17 +62,9 @@ LbmSettings readLbmSettings(const Dictionary& d)
         // with surface. Its periodic axes follow sides and drive, as for a voxel image.
         if (!d.found("bounds"))
             d.fail("surface", "\"" + *surface + "\" needs the box it fills: add bounds ((x0 y0 z0) (x1 y1 z1)); in metres.");
-        const auto rows = d.getTable("bounds", 3);
-        if (rows.size() != 2)
-            d.fail("bounds", "has " + std::to_string(rows.size()) + " points; give two corners, ((x0 y0 z0) (x1 y1 z1)).");
-        for (int a = 0; a < 3; ++a) {
-            s.boundsLower[a] = rows[0][static_cast<std::size_t>(a)];
-            s.boundsUpper[a] = rows[1][static_cast<std::size_t>(a)];
-            if (!(s.boundsUpper[a] > s.boundsLower[a]))
-                d.fail("bounds", std::string("upper corner ") + char('x' + a) + " = " + formatNumber(s.boundsUpper[a]) +
-                                     " is not above the lower " + formatNumber(s.boundsLower[a]) +
-                                     "; give the lower corner first, then the upper one.");
-        }
+        const auto corners = d.getCorners("bounds");
+        s.boundsLower = corners[0];
+        s.boundsUpper = corners[1];
     } else if (d.found("bounds")) {
         warning(d.where("bounds") + ": bounds is ignored: it sets the box of a surface case only.");
     }

@@ -110,3 +110,19 @@ TEST(Dictionary, SyntaxErrorsNameTheLine)
     EXPECT_THAT(errorOf([] { parse("#calc \"1+1\";"); }), HasSubstr("#calc is not supported"));
     EXPECT_THROW(Dictionary::readFile("/nonexistent/packDict"), IoError);
 }
+
+TEST(Dictionary, CornersOfABox)
+{
+    const auto d = parse("bounds ((0 -1e-3 2) (1 0 3));\nflipped\n((0 0 0) (1 -1 1));\nthree ((0 0 0) (1 1 1) (2 2 2));\n");
+    const auto c = d.getCorners("bounds");
+    EXPECT_DOUBLE_EQ(c[0].y, -1e-3);
+    EXPECT_DOUBLE_EQ(c[1].z, 3);
+    try {
+        (void)d.getCorners("flipped");
+        FAIL() << "expected an InputError";
+    } catch (const packfoam::InputError& e) {
+        EXPECT_THAT(e.what(), ::testing::HasSubstr("packDict:2"));
+        EXPECT_THAT(e.what(), ::testing::HasSubstr("upper corner y"));
+    }
+    EXPECT_THROW((void)d.getCorners("three"), packfoam::InputError);
+}

@@ -69,17 +69,9 @@ PoreMeshSettings readPoreMeshSettings(const Dictionary& dict)
         s.surface = *surface;
         if (!dict.found("bounds"))
             dict.fail("surface", "\"" + *surface + "\" needs the box it fills: add bounds ((x0 y0 z0) (x1 y1 z1)); in metres.");
-        const auto rows = dict.getTable("bounds", 3);
-        if (rows.size() != 2)
-            dict.fail("bounds", "has " + std::to_string(rows.size()) + " points; give two corners, ((x0 y0 z0) (x1 y1 z1)).");
-        for (int a = 0; a < 3; ++a) {
-            s.boundsLower[a] = rows[0][static_cast<std::size_t>(a)];
-            s.boundsUpper[a] = rows[1][static_cast<std::size_t>(a)];
-            if (!(s.boundsUpper[a] > s.boundsLower[a]))
-                dict.fail("bounds", std::string("upper corner ") + char('x' + a) + " = " + formatNumber(s.boundsUpper[a]) +
-                                        " is not above the lower " + formatNumber(s.boundsLower[a]) +
-                                        "; give the lower corner first, then the upper one.");
-        }
+        const auto corners = dict.getCorners("bounds");
+        s.boundsLower = corners[0];
+        s.boundsUpper = corners[1];
         if (s.contacts != Contacts::raw)
             dict.fail("contacts", "scales sphere radii and has no meaning for a surface; remove it or use contacts raw.");
         if (dict.found("sphereRefinement"))

@@ -4,6 +4,9 @@
 // Every error names file:line, the key, what was found and what is allowed.
 #pragma once
 
+#include "packfoam/core/Vec3.hpp"
+
+#include <array>
 #include <filesystem>
 #include <initializer_list>
 #include <limits>
@@ -104,6 +107,8 @@ public:
                                       std::optional<std::size_t> size = std::nullopt) const;
     /// A list of rows `((a b) (c d))`, each of `columns` numbers.
     std::vector<std::vector<double>> getTable(std::string_view key, std::size_t columns) const;
+    /// Two corners of a box, `((x0 y0 z0) (x1 y1 z1))`, lower first, upper above it on every axis.
+    std::array<Vec3, 2> getCorners(std::string_view key) const;
 
     /// Keys that were never read: likely typos. Each gets a warning naming file:line and,
     /// where one is close, the key that was probably meant among `known`.
