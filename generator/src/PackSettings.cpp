@@ -86,10 +86,15 @@ PackSettings readPackSettings(const Dictionary& d)
         s.compactFilter.noise = 0.5 * rMean;
         s.compactFilter.rho = 1e-3 * rMean;
     }
-    // densifyCoeffs { maxSweeps N; }: relaxation sweeps before densify gives up; default 200000.
+    // densifyCoeffs { maxSweeps N; jammingWindow W; jammingTolerance T; }: relaxation sweeps
+    // before densify gives up (default 200000); without a volumeFraction, the pack is jammed when
+    // the radii grow by less than T (default 1e-4, in (0, 0.1]) over W sweeps (default 2000, >= 10).
     if (const Dictionary* c = d.findDict("densifyCoeffs")) {
         s.densify.maxSweeps = c->getIntOr("maxSweeps", s.densify.maxSweeps, Range::closed(1, 1e12));
-        c->warnUnused({"maxSweeps"});
+        s.densify.jammingWindow = c->getIntOr("jammingWindow", s.densify.jammingWindow, Range::closed(10, 1e9));
+        s.densify.jammingTolerance =
+            c->getScalarOr("jammingTolerance", s.densify.jammingTolerance, Range{0, 0.1, true, false});
+        c->warnUnused({"maxSweeps", "jammingWindow", "jammingTolerance"});
     }
     // voxels: write a voxel image with N cells along the longest edge; 8 <= N <= 2048.
     if (d.found("voxels")) s.voxels = static_cast<int>(d.getInt("voxels", Range::closed(8, 2048)));
