@@ -174,7 +174,7 @@ public:
 
 private:
     static constexpr std::size_t block = 64 / sizeof(R) * 2;  ///< nodes per SIMD/prefetch block (two lines)
-    static constexpr std::size_t ahead = 2048 / sizeof(R);    ///< prefetch distance: 2 KiB per stream
+    static constexpr std::size_t ahead = 1024 / sizeof(R);    ///< prefetch distance: 1 KiB per stream (best of 0.5-4 KiB here)
 
     /// Every link closed by anything but halfway bounce-back, in node order, one closure rule:
     /// f_o(x) <- a f_o(x) + b f_q(x) + b2 f*_o(x) + c before x collides, where f_o(x) is the
@@ -356,8 +356,12 @@ private:
                 if (begin + 2 * ahead < n) {
                     #pragma GCC unroll 19
                     for (int q = 1; q < 19; ++q) {
-                        __builtin_prefetch(&s[(q - 1) * ss + begin + 2 * ahead]);
-                        __builtin_prefetch(&f[s[(q - 1) * ss + begin + ahead]], 1);
+                        // A block spans two cache lines of every stream: prefetch both.
+                        const std::int32_t* slot = &s[(q - 1) * ss + begin];
+                        __builtin_prefetch(slot + 2 * ahead);
+                        __builtin_prefetch(slot + 2 * ahead + block - 1);
+                        __builtin_prefetch(&f[slot[ahead]], 1);
+                        __builtin_prefetch(&f[slot[ahead + block - 1]], 1);
                     }
                 }
             } else if (begin + ahead < n) {
