@@ -393,6 +393,8 @@ std::string formatReportMarkdown(const ReportSettings& settings, const std::vect
     if (settings.reference)
         md << "Reference: k = " << formatNumber(settings.reference->permeability, 5) << " m² (" << settings.reference->source
            << ").\n\n";
+    else if (std::any_of(rows.begin(), rows.end(), [](const ReportRow& r) { return r.reference.has_value(); }))
+        md << "Reference: each case's own (listed below the table).\n\n";
     else
         md << "Reference: none given; errors are left blank.\n\n";
     md << "| case | method | resolution | cells | steps | wall time s | k m² | porosity | error | converged |\n"
