@@ -15,25 +15,31 @@ using namespace packfoam::lbm;
 
 namespace {
 
+/// Random solid cells with probability `fraction`; with `cuts`, every fluid-solid link cut at a
+/// random delta in [dMin, dMax) (both sides of delta = 1/2).
+void addRandomSolids(LatticeGeometry& g, unsigned seed, double fraction, bool cuts, double dMin, double dMax)
+{
+    std::mt19937 rng(seed);
+    std::bernoulli_distribution solid(fraction);
+    for (auto& s : g.solid) s = solid(rng) ? 1 : 0;
+    if (!cuts) return;
+    std::uniform_real_distribution<double> delta(dMin, dMax);
+    for (std::size_t c = 0; c < g.cellCount(); ++c) {
+        if (g.solid[c]) continue;
+        const auto p = g.coordinates(c);
+        for (int q = 1; q < 19; ++q) {
+            const auto m = g.neighbour(p[0], p[1], p[2], D3Q19::c[q]);
+            if (m && g.solid[*m]) g.wallCuts.push_back({c, q, delta(rng)});
+        }
+    }
+}
+
 LatticeGeometry randomGeometry(bool cuts = false, bool pressure = false,
                                WallInterpolation interpolation = WallInterpolation::Central)
 {
     auto g = LatticeGeometry::empty({9, 7, 8}, {true, false, true});
-    std::mt19937 rng(7);
-    std::bernoulli_distribution solid(0.25);
-    for (auto& s : g.solid) s = solid(rng) ? 1 : 0;
     g.interpolation = interpolation;
-    if (cuts) { // every fluid-solid link cut at a random place: both sides of delta = 1/2
-        std::uniform_real_distribution<double> delta(0.01, 1.0);
-        for (std::size_t c = 0; c < g.cellCount(); ++c) {
-            if (g.solid[c]) continue;
-            const auto p = g.coordinates(c);
-            for (int q = 1; q < 19; ++q) {
-                const auto m = g.neighbour(p[0], p[1], p[2], D3Q19::c[q]);
-                if (m && g.solid[*m]) g.wallCuts.push_back({c, q, delta(rng)});
-            }
-        }
-    }
+    addRandomSolids(g, 7, 0.25, cuts, 0.01, 1.0);
     if (pressure) {
         g.periodic[2] = false;
         g.pressurePlanes = PressurePlanes{2, 2e-4, -1e-4};
@@ -111,18 +117,7 @@ TEST(AaKernel, MatchesReferenceWhereBlocksMoveAsRuns)
     // vector path, the rest (rows broken by solids and walls) its gathers; both must agree with the
     // reference, in float and double, with CLI walls and density planes.
     auto g = LatticeGeometry::empty({96, 5, 6}, {true, false, false});
-    std::mt19937 rng(3);
-    std::bernoulli_distribution solid(0.01);
-    for (auto& s : g.solid) s = solid(rng) ? 1 : 0;
-    std::uniform_real_distribution<double> delta(0.05, 0.95);
-    for (std::size_t c = 0; c < g.cellCount(); ++c) {
-        if (g.solid[c]) continue;
-        const auto p = g.coordinates(c);
-        for (int q = 1; q < 19; ++q) {
-            const auto m = g.neighbour(p[0], p[1], p[2], D3Q19::c[q]);
-            if (m && g.solid[*m]) g.wallCuts.push_back({c, q, delta(rng)});
-        }
-    }
+    addRandomSolids(g, 3, 0.01, true, 0.05, 0.95);
     g.pressurePlanes = PressurePlanes{2, 1e-4, -1e-4};
     CollisionParameters<double> p;
     p.omegaPlus = 1 / 0.9;
