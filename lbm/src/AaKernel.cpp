@@ -13,9 +13,7 @@
 #include <array>
 #include <cmath>
 #include <cstdlib>
-#include <cstring>
 #include <new>
-#include <utility>
 
 namespace packfoam::lbm {
 
