@@ -7,13 +7,19 @@
 
 #include "packfoam/core/Error.hpp"
 
+#include <omp.h>
 #include <sys/mman.h>
+
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdlib>
 #include <new>
+#include <type_traits>
 
 namespace packfoam::lbm {
 
@@ -79,7 +85,7 @@ public:
             for (int q = 0; q < 18; ++q) s[q * ss + node] = slots[q * ss + node];
         }
         buildLinks(lattice);
-        buildRuns();
+        buildMoves();
     }
 
     std::vector<double> state() const override
@@ -104,6 +110,8 @@ public:
 
     void advance(long steps) override
     {
+        const int team = nodes_ >= parallelNodes ? std::clamp(omp_get_max_threads(), 1, 4096) : 1;
+        if (team != team_) partition(team);
         steps += steps % 2;
         for (long s = 0; s < steps; s += 2) {
             halfStep<false>();
@@ -166,13 +174,30 @@ public:
         return (static_cast<double>(19 * stride_ * sizeof(R) + 18 * slotStride_ * sizeof(std::int32_t)) +
                 central * (2 * sizeof(std::uint16_t) + 2 * sizeof(R)) +
                 general * (2 * sizeof(std::uint16_t) + 5 * sizeof(R)) +
-                static_cast<double>(2 * central_.blockStart.size() * sizeof(std::uint32_t))) /
+                static_cast<double>(2 * central_.blockStart.size() * sizeof(std::uint32_t)) +
+                static_cast<double>(moves_.size() * sizeof(Move))) /
                static_cast<double>(nodes_);
     }
 
 private:
-    static constexpr std::size_t block = 64 / sizeof(R) * 2;  ///< nodes per SIMD/prefetch block (two lines)
+    static constexpr std::size_t lanes = 64 / sizeof(R);      ///< nodes per vector (one cache line of a stream)
+    static constexpr std::size_t block = 2 * lanes;           ///< nodes per SIMD/prefetch block (two lines)
+    static constexpr int segments = sizeof(R) == 8 ? 3 : 4;   ///< contiguous pieces one Move holds
     static constexpr std::size_t ahead = 1024 / sizeof(R);    ///< prefetch distance: 1 KiB per stream (best of 0.5-4 KiB here)
+
+    /// How the odd half-step moves one population of one vector of `lanes` nodes: the lanes
+    /// whose AA targets t_l share t_l - l form one contiguous piece, read and written with one
+    /// masked vector load or store from f + base. In a pore space the targets of a vector fall
+    /// into one to three such pieces (fluid rows broken by walls and by bounced links to x's
+    /// own slots); lanes beyond the first `segments` pieces are gathered (about 1 % of vectors).
+    using Mask = std::conditional_t<sizeof(R) == 8, std::uint8_t, std::uint16_t>;
+    struct Move {
+        std::int32_t base[segments]; ///< t_l - l of the lanes in piece j
+        Mask mask[segments];         ///< lanes of piece j (0: unused)
+        std::uint8_t whole;          ///< bit j: piece j may be stored as a whole vector (see partition)
+    };
+    static constexpr Mask allLanes = static_cast<Mask>((std::uint32_t{1} << lanes) - 1);
+
 
     /// Every link closed by anything but halfway bounce-back, in node order, one closure rule:
     /// f_o(x) <- a f_o(x) + b f_q(x) + b2 f*_o(x) + c before x collides, where f_o(x) is the
@@ -342,24 +367,29 @@ private:
     {
         R* __restrict f = f_.data();
         const std::int32_t* __restrict s = slots_.data();
-        const std::size_t n = nodes_, fs = stride_, ss = slotStride_;
+        const std::size_t n = nodes_, fs = stride_;
         const CollisionParameters<R> p = p_;
-        const std::uint32_t* __restrict runs = runs_.data();
-        const std::size_t blocks = (n + block - 1) / block;
-#pragma omp parallel for schedule(static) if (n >= parallelNodes)
-        for (std::size_t k = 0; k < blocks; ++k) {
+        const Move* __restrict moves = moves_.data();
+        constexpr std::size_t blocksAhead = ahead / block;
+        const std::size_t* chunkStart = chunkStart_.data();
+        const int team = team_;
+#pragma omp parallel if (team > 1) num_threads(team)
+        for (int chunk = omp_get_thread_num(); chunk < team; chunk += omp_get_num_threads())
+        for (std::size_t k = chunkStart[chunk]; k < chunkStart[chunk + 1]; ++k) {
             const std::size_t begin = k * block, width = std::min(n - begin, block);
             if constexpr (Odd) {
-                // The slot lists, and the populations that the nodes `ahead` further on gather.
-                if (begin + 2 * ahead < n) {
-                    #pragma GCC unroll 19
-                    for (int q = 1; q < 19; ++q) {
-                        // A block spans two cache lines of every stream: prefetch both.
-                        const std::int32_t* slot = &s[(q - 1) * ss + begin];
-                        __builtin_prefetch(slot + 2 * ahead);
-                        __builtin_prefetch(slot + 2 * ahead + block - 1);
-                        __builtin_prefetch(&f[slot[ahead]], 1);
-                        __builtin_prefetch(&f[slot[ahead + block - 1]], 1);
+                // The moves two prefetch distances on, and the populations that the block one
+                // distance on moves.
+                if (k + 2 * blocksAhead < fullBlocks_) {
+                    const char* next = reinterpret_cast<const char*>(&moves[(k + 2 * blocksAhead) * 2 * 18]);
+                    for (std::size_t line = 0; line < 2 * 18 * sizeof(Move); line += 64) __builtin_prefetch(next + line);
+                }
+                if (k + blocksAhead < fullBlocks_) {
+                    const Move* m = &moves[(k + blocksAhead) * 2 * 18];
+                    #pragma GCC unroll 18
+                    for (int q = 0; q < 18; ++q) {
+                        __builtin_prefetch(&f[m[q].base[0]], 1);
+                        __builtin_prefetch(&f[m[18 + q].base[0] + lanes], 1);
                     }
                 }
             } else if (begin + ahead < n) {
@@ -368,7 +398,7 @@ private:
             }
             R d[19][block];
             if (width == block) {
-                gather<Odd, block>(f, s, begin, d, block, runs[k]);
+                gather<Odd, block>(f, s, begin, d, block, moves + k * 2 * 18);
             } else {
                 for (int q = 0; q < 19; ++q)
                     for (std::size_t l = width; l < block; ++l) d[q][l] = R(0); // idle lanes: rest state
@@ -378,79 +408,211 @@ private:
             collideTrtLanes<R, static_cast<int>(block)>(d, p);
             saveLinks(k, d);
             if (width == block)
-                scatter<Odd, block>(f, s, begin, d, block, runs[k]);
+                scatter<Odd, block>(f, s, begin, d, block, moves + k * 2 * 18);
             else
                 scatter<Odd, 0>(f, s, begin, d, width);
         }
         pending_ = true;
     }
 
-    /// Reads block `begin`'s populations; W = block for a full block (constant trip count).
-    /// Bit q of runs_[k] is set when block k's AA targets along q are consecutive, as they are
-    /// wherever a block and its neighbours along q are all fluid: the odd half-step then moves
-    /// that population with plain vector loads and stores instead of a gather and a scatter.
-    void buildRuns()
+    /// Moves of every full block, [(2 k + vector) * 18 + q - 1]: one stream for the odd half-step.
+    void buildMoves()
     {
-        const std::size_t blocks = (nodes_ + block - 1) / block;
-        runs_.assign(blocks, 0);
+        fullBlocks_ = nodes_ / block;
+        moves_.assign(fullBlocks_ * 2 * 18, Move{});
         const std::int32_t* s = slots_.data();
-        for (std::size_t k = 0; k + 1 < blocks || (k < blocks && nodes_ % block == 0); ++k)
+        for (std::size_t v = 0; v < 2 * fullBlocks_; ++v)
             for (int q = 1; q < 19; ++q) {
-                const std::int32_t* t = &s[(q - 1) * slotStride_ + k * block];
-                bool run = true;
-                for (std::size_t l = 1; l < block && run; ++l) run = t[l] == t[0] + static_cast<std::int32_t>(l);
-                if (run) runs_[k] |= std::uint32_t{1} << q;
+                const std::int32_t* t = &s[(q - 1) * slotStride_ + v * lanes];
+                Move& m = moves_[v * 18 + static_cast<std::size_t>(q - 1)];
+                m.base[0] = t[0]; // prefetch address; a piece with an empty mask is never touched
+                int used = 0;
+                for (std::size_t l = 0; l < lanes; ++l) {
+                    const std::int32_t base = t[l] - static_cast<std::int32_t>(l);
+                    int j = 0;
+                    while (j < used && m.base[j] != base) ++j;
+                    if (j == used) {
+                        if (used == segments) continue; // left to the gather
+                        m.base[used++] = base;
+                    }
+                    m.mask[j] = static_cast<Mask>(m.mask[j] | (Mask{1} << l));
+                }
             }
     }
 
+    /// Lanes of a Move that no piece holds: gathered and scattered through the slot list.
+    static Mask restLanes(const Move& m)
+    {
+        Mask covered = 0;
+        for (int j = 0; j < segments; ++j) covered = static_cast<Mask>(covered | m.mask[j]);
+        return static_cast<Mask>(allLanes & ~covered);
+    }
+
+    /// out[l] = f[t_l] for the `lanes` nodes of one vector, t from its Move (and slot list).
+    /// With AVX-512 each piece is one unaligned whole-vector load blended in (masked loads and
+    /// stores with lanes switched off are several times slower than whole ones on this hardware);
+    /// the lanes outside a piece lie in the same buffer (t - l >= stride, t + lanes <= 19 stride).
+    static void loadVector(const R* __restrict f, const Move& m, const std::int32_t* __restrict slot, R* __restrict out)
+    {
+#if defined(__AVX512F__)
+        if constexpr (sizeof(R) == 8) {
+            __m512d v = _mm512_loadu_pd(f + m.base[0]);
+            for (int j = 1; j < segments; ++j)
+                if (m.mask[j]) v = _mm512_mask_blend_pd(m.mask[j], v, _mm512_loadu_pd(f + m.base[j]));
+            if (const Mask rest = restLanes(m))
+                v = _mm512_mask_i32gather_pd(v, rest, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(slot)), f, 8);
+            _mm512_storeu_pd(out, v);
+        } else {
+            __m512 v = _mm512_loadu_ps(f + m.base[0]);
+            for (int j = 1; j < segments; ++j)
+                if (m.mask[j]) v = _mm512_mask_blend_ps(m.mask[j], v, _mm512_loadu_ps(f + m.base[j]));
+            if (const Mask rest = restLanes(m))
+                v = _mm512_mask_i32gather_ps(v, rest, _mm512_loadu_si512(slot), f, 4);
+            _mm512_storeu_ps(out, v);
+        }
+#else
+        for (int j = 0; j < segments; ++j)
+            for (std::size_t l = 0; l < lanes; ++l)
+                if (m.mask[j] >> l & 1u) out[l] = f[static_cast<std::ptrdiff_t>(m.base[j]) + static_cast<std::ptrdiff_t>(l)];
+        const Mask rest = restLanes(m);
+        for (std::size_t l = 0; l < lanes; ++l)
+            if (rest >> l & 1u) out[l] = f[slot[l]];
+#endif
+    }
+
+    /// f[t_l] = in[l]: the inverse of loadVector. A piece marked `whole` is written as a whole
+    /// vector: read, blended, written back, which rewrites its other lanes with what they hold;
+    /// partition() marks only pieces whose other lanes no other thread writes in the same half-step.
+    static void storeVector(R* __restrict f, const Move& m, const std::int32_t* __restrict slot, const R* __restrict in)
+    {
+#if defined(__AVX512F__)
+        if constexpr (sizeof(R) == 8) {
+            const __m512d v = _mm512_loadu_pd(in);
+            if (m.mask[0] == allLanes) {
+                _mm512_storeu_pd(f + m.base[0], v);
+                return;
+            }
+            for (int j = 0; j < segments; ++j) {
+                if (!m.mask[j]) continue;
+                R* to = f + m.base[j];
+                if (m.whole >> j & 1u)
+                    _mm512_storeu_pd(to, _mm512_mask_blend_pd(m.mask[j], _mm512_loadu_pd(to), v));
+                else
+                    _mm512_mask_storeu_pd(to, m.mask[j], v);
+            }
+            if (const Mask rest = restLanes(m))
+                _mm512_mask_i32scatter_pd(f, rest, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(slot)), v, 8);
+        } else {
+            const __m512 v = _mm512_loadu_ps(in);
+            if (m.mask[0] == allLanes) {
+                _mm512_storeu_ps(f + m.base[0], v);
+                return;
+            }
+            for (int j = 0; j < segments; ++j) {
+                if (!m.mask[j]) continue;
+                R* to = f + m.base[j];
+                if (m.whole >> j & 1u)
+                    _mm512_storeu_ps(to, _mm512_mask_blend_ps(m.mask[j], _mm512_loadu_ps(to), v));
+                else
+                    _mm512_mask_storeu_ps(to, m.mask[j], v);
+            }
+            if (const Mask rest = restLanes(m)) _mm512_mask_i32scatter_ps(f, rest, _mm512_loadu_si512(slot), v, 4);
+        }
+#else
+        for (int j = 0; j < segments; ++j)
+            for (std::size_t l = 0; l < lanes; ++l)
+                if (m.mask[j] >> l & 1u) f[static_cast<std::ptrdiff_t>(m.base[j]) + static_cast<std::ptrdiff_t>(l)] = in[l];
+        const Mask rest = restLanes(m);
+        for (std::size_t l = 0; l < lanes; ++l)
+            if (rest >> l & 1u) f[slot[l]] = in[l];
+#endif
+    }
+
+    /// Splits the blocks into `team` contiguous chunks, one per thread, and marks the pieces
+    /// that may be stored whole: those whose other lanes are padding or slots that nodes of the
+    /// same chunk write (one thread, in order, so a read-blend-write keeps their current value).
+    /// Every slot is written by exactly one node in the odd half-step: its owner.
+    void partition(int team)
+    {
+        team_ = team;
+        const std::size_t blocks = (nodes_ + block - 1) / block;
+        chunkStart_.assign(static_cast<std::size_t>(team) + 1, 0);
+        for (int c = 0; c <= team; ++c)
+            chunkStart_[static_cast<std::size_t>(c)] = blocks * static_cast<std::size_t>(c) / static_cast<std::size_t>(team);
+        constexpr std::uint16_t unowned = 0xffff;
+        std::vector<std::uint16_t> owner(19 * stride_, unowned); // chunk of the node that writes each slot
+        const std::int32_t* s = slots_.data();
+        for (int c = 0; c < team; ++c)
+            for (std::size_t node = chunkStart_[static_cast<std::size_t>(c)] * block;
+                 node < std::min(nodes_, chunkStart_[static_cast<std::size_t>(c) + 1] * block); ++node) {
+                owner[node] = static_cast<std::uint16_t>(c); // the rest population, in place
+                for (int q = 1; q < 19; ++q)
+                    owner[static_cast<std::size_t>(s[(q - 1) * slotStride_ + node])] = static_cast<std::uint16_t>(c);
+            }
+        for (int c = 0; c < team; ++c)
+            for (std::size_t k = chunkStart_[static_cast<std::size_t>(c)]; k < std::min(fullBlocks_, chunkStart_[static_cast<std::size_t>(c) + 1]); ++k)
+                for (std::size_t i = 2 * 18 * k; i < 2 * 18 * (k + 1); ++i) {
+                    Move& m = moves_[i];
+                    m.whole = 0;
+                    for (int j = 0; j < segments; ++j) {
+                        bool whole = m.mask[j] != 0;
+                        for (std::size_t l = 0; l < lanes && whole; ++l) {
+                            if (m.mask[j] >> l & 1u) continue;
+                            const std::uint16_t o = owner[static_cast<std::size_t>(m.base[j]) + l];
+                            whole = o == unowned || o == static_cast<std::uint16_t>(c);
+                        }
+                        if (whole) m.whole = static_cast<std::uint8_t>(m.whole | 1u << j);
+                    }
+                }
+    }
+
+    /// Reads block `begin`'s populations; W = block for a full block (constant trip count), whose
+    /// odd half-step moves come from `moves` (2 x 18 of them); a partial block gathers lane by lane.
     template <bool Odd, std::size_t W>
     void gather(const R* __restrict f, const std::int32_t* __restrict s, std::size_t begin, R (&d)[19][block],
-                std::size_t width = W, std::uint32_t runs = 0) const
+                std::size_t width = W, const Move* __restrict moves = nullptr) const
     {
-        const std::size_t lanes = W ? W : width, fs = stride_, ss = slotStride_;
+        const std::size_t count = W ? W : width, fs = stride_, ss = slotStride_;
 #pragma omp simd
-        for (std::size_t l = 0; l < lanes; ++l) d[0][l] = f[begin + l];
+        for (std::size_t l = 0; l < count; ++l) d[0][l] = f[begin + l];
         #pragma GCC unroll 19
         for (int q = 1; q < 19; ++q) {
             if constexpr (Odd) {
-                const std::int32_t* from = &s[(D3Q19::opposite(q) - 1) * ss + begin];
-                if (W && (runs >> D3Q19::opposite(q) & 1u)) {
-                    const R* run = f + from[0];
-#pragma omp simd
-                    for (std::size_t l = 0; l < lanes; ++l) d[q][l] = run[l];
-                    continue;
+                const int o = D3Q19::opposite(q) - 1;
+                const std::int32_t* from = &s[static_cast<std::size_t>(o) * ss + begin];
+                if constexpr (W != 0) {
+                    loadVector(f, moves[o], from, &d[q][0]);
+                    loadVector(f, moves[18 + o], from + lanes, &d[q][lanes]);
+                } else {
+                    for (std::size_t l = 0; l < count; ++l) d[q][l] = f[from[l]];
                 }
-#pragma omp simd
-                for (std::size_t l = 0; l < lanes; ++l) d[q][l] = f[from[l]];
             } else {
 #pragma omp simd
-                for (std::size_t l = 0; l < lanes; ++l) d[q][l] = f[q * fs + begin + l];
+                for (std::size_t l = 0; l < count; ++l) d[q][l] = f[q * fs + begin + l];
             }
         }
     }
 
     template <bool Odd, std::size_t W>
     void scatter(R* __restrict f, const std::int32_t* __restrict s, std::size_t begin, const R (&d)[19][block],
-                 std::size_t width = W, std::uint32_t runs = 0) const
+                 std::size_t width = W, const Move* __restrict moves = nullptr) const
     {
-        const std::size_t lanes = W ? W : width, fs = stride_, ss = slotStride_;
+        const std::size_t count = W ? W : width, fs = stride_, ss = slotStride_;
 #pragma omp simd
-        for (std::size_t l = 0; l < lanes; ++l) f[begin + l] = d[0][l];
+        for (std::size_t l = 0; l < count; ++l) f[begin + l] = d[0][l];
         #pragma GCC unroll 19
         for (int q = 1; q < 19; ++q) {
             if constexpr (Odd) {
-                const std::int32_t* to = &s[(q - 1) * ss + begin];
-                if (W && (runs >> q & 1u)) {
-                    R* run = f + to[0];
-#pragma omp simd
-                    for (std::size_t l = 0; l < lanes; ++l) run[l] = d[q][l];
-                    continue;
+                const std::int32_t* to = &s[static_cast<std::size_t>(q - 1) * ss + begin];
+                if constexpr (W != 0) {
+                    storeVector(f, moves[q - 1], to, &d[q][0]);
+                    storeVector(f, moves[18 + q - 1], to + lanes, &d[q][lanes]);
+                } else {
+                    for (std::size_t l = 0; l < count; ++l) f[to[l]] = d[q][l];
                 }
-#pragma omp simd
-                for (std::size_t l = 0; l < lanes; ++l) f[to[l]] = d[q][l];
             } else {
 #pragma omp simd
-                for (std::size_t l = 0; l < lanes; ++l) f[D3Q19::opposite(q) * fs + begin + l] = d[q][l];
+                for (std::size_t l = 0; l < count; ++l) f[D3Q19::opposite(q) * fs + begin + l] = d[q][l];
             }
         }
     }
@@ -461,7 +623,10 @@ private:
     CollisionParameters<R> p_;
     AlignedBuffer<R> f_;                ///< f_q - w_q of node n at [q * stride_ + n]
     AlignedBuffer<std::int32_t> slots_; ///< AA targets, [(q-1) * slotStride_ + n]
-    std::vector<std::uint32_t> runs_;   ///< per block: directions whose targets are consecutive
+    std::size_t fullBlocks_ = 0;        ///< blocks of `block` nodes (a last partial one is gathered lane by lane)
+    int team_ = 0;                      ///< threads the chunks and `whole` marks are made for (0: none yet)
+    std::vector<std::size_t> chunkStart_; ///< chunk c: blocks [chunkStart_[c], chunkStart_[c + 1])
+    std::vector<Move> moves_;           ///< odd half-step moves of the full blocks
     LinkTable central_;                 ///< CLI links
     LinkTable general_;                 ///< Bouzidi links and density planes
     bool pending_ = false;              ///< links to close at the next gather (none before the first step or after setState)

@@ -7,6 +7,7 @@
 #include "packfoam/core/Error.hpp"
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cmath>
 #include <random>
@@ -189,4 +190,34 @@ TEST(AaKernel, StateRoundTripContinuesTheRun)
     const std::vector<double> r = reference->state();
     for (std::size_t i = 0; i < a.size(); ++i) ASSERT_NEAR(r[i], a[i], 1e-13);
     EXPECT_THROW(second->setState(std::vector<double>(5)), packfoam::InputError);
+}
+
+TEST(AaKernel, MatchesReferenceOnSeveralThreads)
+{
+    // Enough fluid nodes for the kernel to split the lattice into one chunk per thread; three
+    // threads (more than this machine's cores is fine) give chunk borders inside z-planes, where
+    // the odd half-step stores the pieces whose other lanes another chunk owns lane by lane.
+    auto g = LatticeGeometry::empty({44, 40, 48}, {true, true, false});
+    addRandomSolids(g, 11, 0.2, true, 0.02, 0.98);
+    CollisionParameters<double> p;
+    p.omegaPlus = 1 / 0.8;
+    p.omegaMinus = trtOmegaMinus(0.8, 3.0 / 16);
+    p.force = {1e-5, 2e-5, 3e-5};
+    const SparseLattice lattice(g);
+    ASSERT_GT(lattice.nodeCount(), 65536u);
+    const int threads = omp_get_max_threads();
+    omp_set_num_threads(3);
+    for (bool single : {false, true}) {
+        auto reference = makeReferenceKernel(g, p);
+        auto fast = single ? makeAaKernel<float>(lattice, p) : makeAaKernel<double>(lattice, p);
+        reference->advance(12);
+        fast->advance(12);
+        const std::vector<double> a = reference->state(), b = fast->state();
+        double scale = 0;
+        for (double v : a) scale = std::max(scale, std::abs(v));
+        ASSERT_GT(scale, 1e-6);
+        for (std::size_t i = 0; i < a.size(); ++i)
+            ASSERT_NEAR(b[i], a[i], (single ? 1e-5 : 1e-12) * scale) << (single ? "float " : "double ") << i;
+    }
+    omp_set_num_threads(threads);
 }
