@@ -65,27 +65,21 @@ template <class R>
 class AaKernel final : public Kernel {
 public:
     AaKernel(const SparseLattice& lattice, const CollisionParameters<double>& p)
-        : nodes_(lattice.nodeCount()), stride_(paddedStride(nodes_, sizeof(R))),
-          slotStride_(paddedStride(nodes_, sizeof(std::int32_t))), f_(19 * stride_), slots_(18 * slotStride_)
+        : nodes_(lattice.nodeCount()), stride_(paddedStride(nodes_, sizeof(R))), f_(19 * stride_)
     {
         p_.omegaPlus = static_cast<R>(p.omegaPlus);
         p_.omegaMinus = static_cast<R>(p.omegaMinus);
         for (int a = 0; a < 3; ++a) p_.force[a] = static_cast<R>(p.force[a]);
-        const std::vector<std::int32_t> slots = lattice.aaSlots(stride_, slotStride_);
         R* f = f_.data();
-        std::int32_t* s = slots_.data();
-        const std::size_t n = nodes_;
-        const std::size_t fs = stride_, ss = slotStride_;
+        const std::size_t n = nodes_, fs = stride_;
         // First touch by the threads that will step these nodes.
 #pragma omp parallel for schedule(static) if (n >= parallelNodes)
         for (std::size_t node = 0; node < n; ++node) {
             #pragma GCC unroll 19
             for (int q = 0; q < 19; ++q) f[q * fs + node] = R(0);
-            #pragma GCC unroll 19
-            for (int q = 0; q < 18; ++q) s[q * ss + node] = slots[q * ss + node];
         }
         buildLinks(lattice);
-        buildMoves();
+        buildMoves(lattice.aaSlots(stride_, nodes_));
     }
 
     std::vector<double> state() const override
@@ -171,7 +165,8 @@ public:
     {
         const auto central = static_cast<double>(central_.to.size());
         const auto general = static_cast<double>(general_.to.size());
-        return (static_cast<double>(19 * stride_ * sizeof(R) + 18 * slotStride_ * sizeof(std::int32_t)) +
+        return (static_cast<double>(19 * stride_ * sizeof(R) + (restSlots_.size() + tailSlots_.size()) * sizeof(std::int32_t) +
+                                    restMoves_.size() * sizeof(std::uint64_t) + restStart_.size() * sizeof(std::uint32_t)) +
                 central * (2 * sizeof(std::uint16_t) + 2 * sizeof(R)) +
                 general * (2 * sizeof(std::uint16_t) + 5 * sizeof(R)) +
                 static_cast<double>(2 * central_.blockStart.size() * sizeof(std::uint32_t)) +
@@ -366,7 +361,6 @@ private:
     void halfStep()
     {
         R* __restrict f = f_.data();
-        const std::int32_t* __restrict s = slots_.data();
         const std::size_t n = nodes_, fs = stride_;
         const CollisionParameters<R> p = p_;
         const Move* __restrict moves = moves_.data();
@@ -398,32 +392,39 @@ private:
             }
             R d[19][block];
             if (width == block) {
-                gather<Odd, block>(f, s, begin, d, block, moves + k * 2 * 18);
+                gather<Odd, block>(f, begin, d, block, k * 2 * 18);
             } else {
                 for (int q = 0; q < 19; ++q)
                     for (std::size_t l = width; l < block; ++l) d[q][l] = R(0); // idle lanes: rest state
-                gather<Odd, 0>(f, s, begin, d, width);
+                gather<Odd, 0>(f, begin, d, width);
             }
             closeLinks(k, d);
             collideTrtLanes<R, static_cast<int>(block)>(d, p);
             saveLinks(k, d);
             if (width == block)
-                scatter<Odd, block>(f, s, begin, d, block, moves + k * 2 * 18);
+                scatter<Odd, block>(f, begin, d, block, k * 2 * 18);
             else
-                scatter<Odd, 0>(f, s, begin, d, width);
+                scatter<Odd, 0>(f, begin, d, width);
         }
         pending_ = true;
     }
 
-    /// Moves of every full block, [(2 k + vector) * 18 + q - 1]: one stream for the odd half-step.
-    void buildMoves()
+    /// Moves of every full block, [(2 k + vector) * 18 + q - 1]: one stream for the odd half-step;
+    /// the targets of lanes no piece holds, and those of a last partial block, kept apart. `slots`:
+    /// the AA targets, [(q - 1) * nodes + node]; they are not kept.
+    void buildMoves(const std::vector<std::int32_t>& slots)
     {
         fullBlocks_ = nodes_ / block;
         moves_.assign(fullBlocks_ * 2 * 18, Move{});
-        const std::int32_t* s = slots_.data();
+        restMoves_.assign(fullBlocks_, 0);
+        const std::int32_t* s = slots.data();
+        tailSlots_.assign(18 * block, 0);
+        for (int q = 1; q < 19; ++q)
+            for (std::size_t node = fullBlocks_ * block; node < nodes_; ++node)
+                tailSlots_[static_cast<std::size_t>(q - 1) * block + node % block] = s[(q - 1) * nodes_ + node];
         for (std::size_t v = 0; v < 2 * fullBlocks_; ++v)
             for (int q = 1; q < 19; ++q) {
-                const std::int32_t* t = &s[(q - 1) * slotStride_ + v * lanes];
+                const std::int32_t* t = &s[(q - 1) * nodes_ + v * lanes];
                 Move& m = moves_[v * 18 + static_cast<std::size_t>(q - 1)];
                 m.base[0] = t[0]; // prefetch address; a piece with an empty mask is never touched
                 int used = 0;
@@ -437,7 +438,22 @@ private:
                     }
                     m.mask[j] = static_cast<Mask>(m.mask[j] | (Mask{1} << l));
                 }
+                if (restLanes(m)) {
+                    const std::size_t i = v * 18 + static_cast<std::size_t>(q - 1);
+                    restMoves_[i / 36] |= std::uint64_t{1} << (i % 36);
+                    restSlots_.insert(restSlots_.end(), t, t + lanes);
+                }
             }
+        restStart_.assign(fullBlocks_ + 1, 0);
+        for (std::size_t k = 0; k < fullBlocks_; ++k)
+            restStart_[k + 1] = restStart_[k] + static_cast<std::uint32_t>(__builtin_popcountll(restMoves_[k]));
+    }
+
+    /// The targets of the lanes of move i (one with rest lanes): restSlots_ in move order.
+    const std::int32_t* restSlots(std::size_t i) const
+    {
+        const std::uint64_t before = restMoves_[i / 36] & ((std::uint64_t{1} << (i % 36)) - 1);
+        return &restSlots_[(restStart_[i / 36] + static_cast<std::size_t>(__builtin_popcountll(before))) * lanes];
     }
 
     /// Lanes of a Move that no piece holds: gathered and scattered through the slot list.
@@ -452,39 +468,43 @@ private:
     /// With AVX-512 each piece is one unaligned whole-vector load blended in (masked loads and
     /// stores with lanes switched off are several times slower than whole ones on this hardware);
     /// the lanes outside a piece lie in the same buffer (t - l >= stride, t + lanes <= 19 stride).
-    static void loadVector(const R* __restrict f, const Move& m, const std::int32_t* __restrict slot, R* __restrict out)
+    void loadVector(const R* __restrict f, const Move* __restrict moves, std::size_t i, R* __restrict out) const
     {
+        const Move& m = moves[i];
 #if defined(__AVX512F__)
         if constexpr (sizeof(R) == 8) {
             __m512d v = _mm512_loadu_pd(f + m.base[0]);
             for (int j = 1; j < segments; ++j)
                 if (m.mask[j]) v = _mm512_mask_blend_pd(m.mask[j], v, _mm512_loadu_pd(f + m.base[j]));
             if (const Mask rest = restLanes(m))
-                v = _mm512_mask_i32gather_pd(v, rest, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(slot)), f, 8);
+                v = _mm512_mask_i32gather_pd(v, rest, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(restSlots(i))), f, 8);
             _mm512_storeu_pd(out, v);
         } else {
             __m512 v = _mm512_loadu_ps(f + m.base[0]);
             for (int j = 1; j < segments; ++j)
                 if (m.mask[j]) v = _mm512_mask_blend_ps(m.mask[j], v, _mm512_loadu_ps(f + m.base[j]));
             if (const Mask rest = restLanes(m))
-                v = _mm512_mask_i32gather_ps(v, rest, _mm512_loadu_si512(slot), f, 4);
+                v = _mm512_mask_i32gather_ps(v, rest, _mm512_loadu_si512(restSlots(i)), f, 4);
             _mm512_storeu_ps(out, v);
         }
 #else
         for (int j = 0; j < segments; ++j)
             for (std::size_t l = 0; l < lanes; ++l)
                 if (m.mask[j] >> l & 1u) out[l] = f[static_cast<std::ptrdiff_t>(m.base[j]) + static_cast<std::ptrdiff_t>(l)];
-        const Mask rest = restLanes(m);
-        for (std::size_t l = 0; l < lanes; ++l)
-            if (rest >> l & 1u) out[l] = f[slot[l]];
+        if (const Mask rest = restLanes(m)) {
+            const std::int32_t* slot = restSlots(i);
+            for (std::size_t l = 0; l < lanes; ++l)
+                if (rest >> l & 1u) out[l] = f[slot[l]];
+        }
 #endif
     }
 
     /// f[t_l] = in[l]: the inverse of loadVector. A piece marked `whole` is written as a whole
     /// vector: read, blended, written back, which rewrites its other lanes with what they hold;
     /// partition() marks only pieces whose other lanes no other thread writes in the same half-step.
-    static void storeVector(R* __restrict f, const Move& m, const std::int32_t* __restrict slot, const R* __restrict in)
+    void storeVector(R* __restrict f, const Move* __restrict moves, std::size_t i, const R* __restrict in) const
     {
+        const Move& m = moves[i];
 #if defined(__AVX512F__)
         if constexpr (sizeof(R) == 8) {
             const __m512d v = _mm512_loadu_pd(in);
@@ -501,7 +521,7 @@ private:
                     _mm512_mask_storeu_pd(to, m.mask[j], v);
             }
             if (const Mask rest = restLanes(m))
-                _mm512_mask_i32scatter_pd(f, rest, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(slot)), v, 8);
+                _mm512_mask_i32scatter_pd(f, rest, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(restSlots(i))), v, 8);
         } else {
             const __m512 v = _mm512_loadu_ps(in);
             if (m.mask[0] == allLanes) {
@@ -516,15 +536,17 @@ private:
                 else
                     _mm512_mask_storeu_ps(to, m.mask[j], v);
             }
-            if (const Mask rest = restLanes(m)) _mm512_mask_i32scatter_ps(f, rest, _mm512_loadu_si512(slot), v, 4);
+            if (const Mask rest = restLanes(m)) _mm512_mask_i32scatter_ps(f, rest, _mm512_loadu_si512(restSlots(i)), v, 4);
         }
 #else
         for (int j = 0; j < segments; ++j)
             for (std::size_t l = 0; l < lanes; ++l)
                 if (m.mask[j] >> l & 1u) f[static_cast<std::ptrdiff_t>(m.base[j]) + static_cast<std::ptrdiff_t>(l)] = in[l];
-        const Mask rest = restLanes(m);
-        for (std::size_t l = 0; l < lanes; ++l)
-            if (rest >> l & 1u) f[slot[l]] = in[l];
+        if (const Mask rest = restLanes(m)) {
+            const std::int32_t* slot = restSlots(i);
+            for (std::size_t l = 0; l < lanes; ++l)
+                if (rest >> l & 1u) f[slot[l]] = in[l];
+        }
 #endif
     }
 
@@ -541,14 +563,25 @@ private:
             chunkStart_[static_cast<std::size_t>(c)] = blocks * static_cast<std::size_t>(c) / static_cast<std::size_t>(team);
         constexpr std::uint16_t unowned = 0xffff;
         std::vector<std::uint16_t> owner(19 * stride_, unowned); // chunk of the node that writes each slot
-        const std::int32_t* s = slots_.data();
-        for (int c = 0; c < team; ++c)
-            for (std::size_t node = chunkStart_[static_cast<std::size_t>(c)] * block;
-                 node < std::min(nodes_, chunkStart_[static_cast<std::size_t>(c) + 1] * block); ++node) {
-                owner[node] = static_cast<std::uint16_t>(c); // the rest population, in place
-                for (int q = 1; q < 19; ++q)
-                    owner[static_cast<std::size_t>(s[(q - 1) * slotStride_ + node])] = static_cast<std::uint16_t>(c);
+        for (int c = 0; c < team; ++c) {
+            const auto mine = static_cast<std::uint16_t>(c);
+            const std::size_t first = chunkStart_[static_cast<std::size_t>(c)], end = chunkStart_[static_cast<std::size_t>(c) + 1];
+            for (std::size_t node = first * block; node < std::min(nodes_, end * block); ++node)
+                owner[node] = mine; // the rest population, in place
+            for (std::size_t i = 2 * 18 * first; i < 2 * 18 * std::min(fullBlocks_, end); ++i) {
+                const Move& m = moves_[i];
+                for (int j = 0; j < segments; ++j)
+                    for (std::size_t l = 0; l < lanes; ++l)
+                        if (m.mask[j] >> l & 1u) owner[static_cast<std::size_t>(m.base[j]) + l] = mine;
+                if (const Mask rest = restLanes(m))
+                    for (std::size_t l = 0; l < lanes; ++l)
+                        if (rest >> l & 1u) owner[static_cast<std::size_t>(restSlots(i)[l])] = mine;
             }
+            if (end * block > nodes_) // the partial block
+                for (int q = 1; q < 19; ++q)
+                    for (std::size_t l = 0; l < nodes_ - fullBlocks_ * block; ++l)
+                        owner[static_cast<std::size_t>(tailSlots_[static_cast<std::size_t>(q - 1) * block + l])] = mine;
+        }
         for (int c = 0; c < team; ++c)
             for (std::size_t k = chunkStart_[static_cast<std::size_t>(c)]; k < std::min(fullBlocks_, chunkStart_[static_cast<std::size_t>(c) + 1]); ++k)
                 for (std::size_t i = 2 * 18 * k; i < 2 * 18 * (k + 1); ++i) {
@@ -569,21 +602,22 @@ private:
     /// Reads block `begin`'s populations; W = block for a full block (constant trip count), whose
     /// odd half-step moves come from `moves` (2 x 18 of them); a partial block gathers lane by lane.
     template <bool Odd, std::size_t W>
-    void gather(const R* __restrict f, const std::int32_t* __restrict s, std::size_t begin, R (&d)[19][block],
-                std::size_t width = W, const Move* __restrict moves = nullptr) const
+    void gather(const R* __restrict f, std::size_t begin, R (&d)[19][block], std::size_t width = W,
+                std::size_t first = 0) const
     {
-        const std::size_t count = W ? W : width, fs = stride_, ss = slotStride_;
+        const std::size_t count = W ? W : width, fs = stride_;
+        const Move* __restrict moves = moves_.data();
 #pragma omp simd
         for (std::size_t l = 0; l < count; ++l) d[0][l] = f[begin + l];
         #pragma GCC unroll 19
         for (int q = 1; q < 19; ++q) {
             if constexpr (Odd) {
-                const int o = D3Q19::opposite(q) - 1;
-                const std::int32_t* from = &s[static_cast<std::size_t>(o) * ss + begin];
+                const auto o = static_cast<std::size_t>(D3Q19::opposite(q) - 1);
                 if constexpr (W != 0) {
-                    loadVector(f, moves[o], from, &d[q][0]);
-                    loadVector(f, moves[18 + o], from + lanes, &d[q][lanes]);
+                    loadVector(f, moves, first + o, &d[q][0]);
+                    loadVector(f, moves, first + 18 + o, &d[q][lanes]);
                 } else {
+                    const std::int32_t* from = &tailSlots_[o * block];
                     for (std::size_t l = 0; l < count; ++l) d[q][l] = f[from[l]];
                 }
             } else {
@@ -594,20 +628,22 @@ private:
     }
 
     template <bool Odd, std::size_t W>
-    void scatter(R* __restrict f, const std::int32_t* __restrict s, std::size_t begin, const R (&d)[19][block],
-                 std::size_t width = W, const Move* __restrict moves = nullptr) const
+    void scatter(R* __restrict f, std::size_t begin, const R (&d)[19][block], std::size_t width = W,
+                 std::size_t first = 0) const
     {
-        const std::size_t count = W ? W : width, fs = stride_, ss = slotStride_;
+        const std::size_t count = W ? W : width, fs = stride_;
+        const Move* __restrict moves = moves_.data();
 #pragma omp simd
         for (std::size_t l = 0; l < count; ++l) f[begin + l] = d[0][l];
         #pragma GCC unroll 19
         for (int q = 1; q < 19; ++q) {
             if constexpr (Odd) {
-                const std::int32_t* to = &s[static_cast<std::size_t>(q - 1) * ss + begin];
+                const auto o = static_cast<std::size_t>(q - 1);
                 if constexpr (W != 0) {
-                    storeVector(f, moves[q - 1], to, &d[q][0]);
-                    storeVector(f, moves[18 + q - 1], to + lanes, &d[q][lanes]);
+                    storeVector(f, moves, first + o, &d[q][0]);
+                    storeVector(f, moves, first + 18 + o, &d[q][lanes]);
                 } else {
+                    const std::int32_t* to = &tailSlots_[o * block];
                     for (std::size_t l = 0; l < count; ++l) f[to[l]] = d[q][l];
                 }
             } else {
@@ -619,14 +655,16 @@ private:
 
     std::size_t nodes_;
     std::size_t stride_;
-    std::size_t slotStride_;
     CollisionParameters<R> p_;
     AlignedBuffer<R> f_;                ///< f_q - w_q of node n at [q * stride_ + n]
-    AlignedBuffer<std::int32_t> slots_; ///< AA targets, [(q-1) * slotStride_ + n]
     std::size_t fullBlocks_ = 0;        ///< blocks of `block` nodes (a last partial one is gathered lane by lane)
     int team_ = 0;                      ///< threads the chunks and `whole` marks are made for (0: none yet)
     std::vector<std::size_t> chunkStart_; ///< chunk c: blocks [chunkStart_[c], chunkStart_[c + 1])
     std::vector<Move> moves_;           ///< odd half-step moves of the full blocks
+    std::vector<std::uint64_t> restMoves_; ///< per full block: bit i, its move i has lanes no piece holds
+    std::vector<std::uint32_t> restStart_; ///< per full block: its first entry in restSlots_
+    std::vector<std::int32_t> restSlots_;  ///< their targets, `lanes` per move
+    std::vector<std::int32_t> tailSlots_;  ///< AA targets of the partial block, [(q - 1) * block + lane]
     LinkTable central_;                 ///< CLI links
     LinkTable general_;                 ///< Bouzidi links and density planes
     bool pending_ = false;              ///< links to close at the next gather (none before the first step or after setState)
