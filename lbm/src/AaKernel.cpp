@@ -2,7 +2,9 @@
 // structure-of-arrays buffer with padded strides, OpenMP, and populations stored as f_i - w_i
 // so that float keeps its digits at Stokes-flow forcing (Lehmann et al. 2022, FluidX3D).
 // Interpolated bounce-back (Bouzidi et al. 2001; Ginzburg & d'Humieres 2003) and density planes close
-// a node's bounced populations inside its own collision, from values the node keeps.
+// a node's bounced populations inside its own collision, from values the node keeps. The odd
+// half-step moves each population of a vector of nodes in the few contiguous pieces its targets
+// fall into (whole-vector loads, blends and stores) rather than by gather and scatter.
 #include "packfoam/lbm/Kernel.hpp"
 
 #include "packfoam/core/Error.hpp"
@@ -176,9 +178,8 @@ public:
 
 private:
     static constexpr std::size_t lanes = 64 / sizeof(R);      ///< nodes per vector (one cache line of a stream)
-    static constexpr std::size_t block = 2 * lanes;           ///< nodes per SIMD/prefetch block (two lines)
+    static constexpr std::size_t block = 2 * lanes;           ///< nodes per SIMD block (two lines of each stream)
     static constexpr int segments = sizeof(R) == 8 ? 3 : 4;   ///< contiguous pieces one Move holds
-    static constexpr std::size_t ahead = 1024 / sizeof(R);    ///< prefetch distance: 1 KiB per stream (best of 0.5-4 KiB here)
 
     /// How the odd half-step moves one population of one vector of `lanes` nodes: the lanes
     /// whose AA targets t_l share t_l - l form one contiguous piece, read and written with one
@@ -354,42 +355,23 @@ private:
     /// One half-step over blocks of nodes. Even (Odd = false): read f_q at x, collide, write
     /// f*_q into slot opposite(q) of x (contiguous). Odd: gather f_q from the slot that
     /// opposite(q) of x writes to (the neighbour x - c_q's even-step output, or x's own bounced
-    /// value), collide, scatter f*_q to the slot of q; each node reads and writes the same 19
-    /// locations, so nodes never race. One software prefetch per stream and block, a SIMD
-    /// loop over the block's nodes, the block's links closed before and kept after collision.
+    /// value), collide, scatter f*_q to the slot of q, both through the block's moves; each node
+    /// reads and writes the same 19 locations, so nodes never race. Each thread steps its own
+    /// chunk of blocks in order (see partition); a SIMD loop over the block's nodes, the block's
+    /// links closed before and kept after collision. No software prefetch: with the odd step's
+    /// accesses contiguous, the hardware prefetchers do better alone (+5-10 % here).
     template <bool Odd>
     void halfStep()
     {
         R* __restrict f = f_.data();
-        const std::size_t n = nodes_, fs = stride_;
+        const std::size_t n = nodes_;
         const CollisionParameters<R> p = p_;
-        const Move* __restrict moves = moves_.data();
-        constexpr std::size_t blocksAhead = ahead / block;
         const std::size_t* chunkStart = chunkStart_.data();
         const int team = team_;
 #pragma omp parallel if (team > 1) num_threads(team)
         for (int chunk = omp_get_thread_num(); chunk < team; chunk += omp_get_num_threads())
         for (std::size_t k = chunkStart[chunk]; k < chunkStart[chunk + 1]; ++k) {
             const std::size_t begin = k * block, width = std::min(n - begin, block);
-            if constexpr (Odd) {
-                // The moves two prefetch distances on, and the populations that the block one
-                // distance on moves.
-                if (k + 2 * blocksAhead < fullBlocks_) {
-                    const char* next = reinterpret_cast<const char*>(&moves[(k + 2 * blocksAhead) * 2 * 18]);
-                    for (std::size_t line = 0; line < 2 * 18 * sizeof(Move); line += 64) __builtin_prefetch(next + line);
-                }
-                if (k + blocksAhead < fullBlocks_) {
-                    const Move* m = &moves[(k + blocksAhead) * 2 * 18];
-                    #pragma GCC unroll 18
-                    for (int q = 0; q < 18; ++q) {
-                        __builtin_prefetch(&f[m[q].base[0]], 1);
-                        __builtin_prefetch(&f[m[18 + q].base[0] + lanes], 1);
-                    }
-                }
-            } else if (begin + ahead < n) {
-                #pragma GCC unroll 19
-                for (int q = 0; q < 19; ++q) __builtin_prefetch(&f[q * fs + begin + ahead], 1);
-            }
             R d[19][block];
             if (width == block) {
                 gather<Odd, block>(f, begin, d, block, k * 2 * 18);
@@ -426,7 +408,6 @@ private:
             for (int q = 1; q < 19; ++q) {
                 const std::int32_t* t = &s[(q - 1) * nodes_ + v * lanes];
                 Move& m = moves_[v * 18 + static_cast<std::size_t>(q - 1)];
-                m.base[0] = t[0]; // prefetch address; a piece with an empty mask is never touched
                 int used = 0;
                 for (std::size_t l = 0; l < lanes; ++l) {
                     const std::int32_t base = t[l] - static_cast<std::int32_t>(l);

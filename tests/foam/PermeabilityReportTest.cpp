@@ -161,6 +161,37 @@ TEST(PermeabilityReport, RichardsonRecoversAManufacturedLimitAndOrder)
     }
 }
 
+TEST(PermeabilityReport, AnOrderAboveTheSchemesIsNoErrorBound)
+{
+    // The randomPack meshes: k rises 2.3 % then 0.2 % over backgrounds 40/48/56 as the mesh loses
+    // less fluid; the apparent order (12.5) is no discretisation error, and the report says so.
+    std::vector<ReportRow> rows;
+    const double k[] = {1.5451e-10, 1.5806e-10, 1.5841e-10};
+    const int n[] = {40, 48, 56};
+    for (int i = 0; i < 3; ++i) {
+        ReportRow r;
+        r.name = "foam-" + std::to_string(n[i]);
+        r.series = "openfoam-simpleFoam";
+        r.converged = true;
+        r.resolution = n[i];
+        r.permeability = k[i];
+        rows.push_back(r);
+    }
+    const auto g = computeGridConvergence(rows);
+    ASSERT_EQ(g.size(), 1u);
+    EXPECT_GT(g[0].order, 10);
+    EXPECT_TRUE(g[0].orderAboveScheme);
+    EXPECT_NEAR(g[0].fineChange, (1.5841 - 1.5806) / 1.5841, 1e-9);
+    ReportSettings settings;
+    settings.title = "t";
+    const std::string md = formatReportMarkdown(settings, rows, g, {});
+    EXPECT_NE(md.find("no bound (order > 4)"), std::string::npos) << md;
+    EXPECT_NE(md.find("The GCI is no error bound; the two finest grids differ by 0.221 %"), std::string::npos) << md;
+    // A second-order series keeps its GCI.
+    for (int i = 0; i < 3; ++i) rows[i].permeability = 2e-9 * (1 + 3.0 / (n[i] * n[i]));
+    EXPECT_FALSE(computeGridConvergence(rows)[0].orderAboveScheme);
+}
+
 TEST(PermeabilityReport, ReportShowsMissingAndUnconvergedAndChecksFail)
 {
     TempDir t;

@@ -376,6 +376,8 @@ std::vector<GridConvergence> computeGridConvergence(const std::vector<ReportRow>
         g.series = series;
         g.order = p;
         g.oscillatory = sgn < 0;
+        g.orderAboveScheme = p > GridConvergence::credibleOrder;
+        g.fineChange = std::abs(e21 / phi1);
         const double denom = std::pow(r21, p) - 1;
         g.extrapolated = (std::pow(r21, p) * phi1 - phi2) / denom;
         g.gci = 1.25 * std::abs(e21 / phi1) / denom;
@@ -428,6 +430,7 @@ std::string formatReportMarkdown(const ReportSettings& settings, const std::vect
         md << "## Grid convergence (Richardson extrapolation, Celik et al. 2008)\n\n"
            << "| method | resolutions | observed order | k extrapolated m² | GCI fine | error of extrapolation |\n"
            << "|---|---|---|---|---|---|\n";
+        std::string notes;
         for (const GridConvergence& g : convergence) {
             std::string res;
             for (double x : g.resolutions) res += (res.empty() ? "" : ", ") + formatNumber(x, 4);
@@ -435,13 +438,22 @@ std::string formatReportMarkdown(const ReportSettings& settings, const std::vect
                 md << "| " << g.series << " | " << res << " | oscillatory: not in the asymptotic range | – | – | – |\n";
                 continue;
             }
+            if (g.orderAboveScheme)
+                notes += "- " + g.series + ": observed order " + formatNumber(g.order, 3) +
+                         " is above any scheme here (second order at most): these grids are not in the asymptotic "
+                         "range, or another error (such as fluid the mesh loses) changes with them. The GCI is no "
+                         "error bound; the two finest grids differ by " + percent(g.fineChange).substr(1) + ".\n";
             md << "| " << g.series << " | " << res << " | " << formatNumber(g.order, 3) << " | "
-               << formatNumber(g.extrapolated, 5) << " | " << percent(g.gci).substr(1) << " | "
+               << formatNumber(g.extrapolated, 5) << " | "
+               << (g.orderAboveScheme ? "no bound (order > " + formatNumber(GridConvergence::credibleOrder, 2) + ")"
+                                      : percent(g.gci).substr(1))
+               << " | "
                << (settings.reference ? percent((g.extrapolated - settings.reference->permeability) / settings.reference->permeability)
                                       : std::string("–"))
                << " |\n";
         }
         md << "\n";
+        if (!notes.empty()) md << notes << "\n";
     }
     if (!plots.empty()) {
         md << "## Plots\n\n";
@@ -590,7 +602,8 @@ Json writePermeabilityReport(const ReportSettings& settings)
     Json conv = Json::array();
     for (const GridConvergence& g : convergence)
         conv.push_back({{"series", g.series}, {"order", g.order}, {"extrapolated", g.extrapolated}, {"gci", g.gci},
-                        {"oscillatory", g.oscillatory}, {"resolutions", g.resolutions}});
+                        {"oscillatory", g.oscillatory}, {"orderAboveScheme", g.orderAboveScheme},
+                        {"resolutions", g.resolutions}});
     j["gridConvergence"] = conv;
     j["plots"] = plots;
     writeJson(settings.outputDir / "report.json", j);

@@ -81,6 +81,12 @@ struct GridConvergence {
     double extrapolated = 0;    ///< k_ext [m^2]
     double gci = 0;             ///< fine-grid convergence index, relative
     bool oscillatory = false;   ///< the differences change sign
+    /// Observed order above `credibleOrder`: no scheme here is above second order, so the grids
+    /// are not in the asymptotic range (or an error other than discretisation changes with them,
+    /// such as fluid a mesh loses) and the GCI is no error bound.
+    bool orderAboveScheme = false;
+    double fineChange = 0;      ///< |k1 - k2| / k1 of the two finest grids
+    static constexpr double credibleOrder = 4;
     std::vector<double> resolutions; ///< finest first
 };
 
