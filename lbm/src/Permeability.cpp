@@ -337,7 +337,11 @@ std::uint64_t runFingerprint(const VoxelGrid& grid, const LbmSettings& s)
     return fingerprint(key, fingerprint(solid));
 }
 
-constexpr char checkpointMagic[8] = {'P', 'F', 'L', 'B', 'M', 'C', 'K', '1'};
+constexpr char checkpointMagic[8] = {'P', 'F', 'L', 'B', 'M', 'C', 'K', '2'};
+/// Written after the magic in the writer's byte order: the numbers that follow are native, and a
+/// checkpoint from a machine of the other byte order reads this byte-swapped.
+constexpr std::uint64_t byteOrderMark = 0x0102030405060708ull;
+constexpr std::uint64_t swappedByteOrderMark = 0x0807060504030201ull;
 
 void writeCheckpoint(const std::filesystem::path& file, std::uint64_t key, const RestartState& state)
 {
@@ -345,6 +349,7 @@ void writeCheckpoint(const std::filesystem::path& file, std::uint64_t key, const
         const std::uint64_t count = state.state.size();
         const std::int64_t steps = state.steps;
         os.write(checkpointMagic, 8);
+        os.write(reinterpret_cast<const char*>(&byteOrderMark), 8);
         os.write(reinterpret_cast<const char*>(&key), 8);
         os.write(reinterpret_cast<const char*>(&steps), 8);
         os.write(reinterpret_cast<const char*>(&state.latticePermeability), 8);
@@ -360,15 +365,19 @@ RestartState readCheckpoint(const std::filesystem::path& file, std::uint64_t key
         throw IoError(file.string() + ": no checkpoint to restart from; run lbmPermeability without -restart "
                                       "(a checkpoint is written when a run is stopped with Ctrl-C).");
     char magic[8];
-    std::uint64_t stored = 0, count = 0;
+    std::uint64_t order = 0, stored = 0, count = 0;
     std::int64_t steps = 0;
     RestartState state;
     in.read(magic, 8);
+    in.read(reinterpret_cast<char*>(&order), 8);
+    if (in && std::memcmp(magic, checkpointMagic, 8) == 0 && order == swappedByteOrderMark)
+        throw IoError(file.string() + ": the checkpoint was written on a machine of the other byte order and cannot "
+                                      "be read here; run without -restart (or restart on that machine).");
     in.read(reinterpret_cast<char*>(&stored), 8);
     in.read(reinterpret_cast<char*>(&steps), 8);
     in.read(reinterpret_cast<char*>(&state.latticePermeability), 8);
     in.read(reinterpret_cast<char*>(&count), 8);
-    if (!in || std::memcmp(magic, checkpointMagic, 8) != 0 || count > (std::uint64_t{1} << 36))
+    if (!in || std::memcmp(magic, checkpointMagic, 8) != 0 || order != byteOrderMark || count > (std::uint64_t{1} << 36))
         throw IoError(file.string() + ": not a lbmPermeability checkpoint (or cut short); remove it and run without -restart.");
     if (stored != key)
         throw InputError(file.string() + ": the checkpoint was written for another geometry or other lbmDict settings "

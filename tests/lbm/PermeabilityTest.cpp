@@ -12,10 +12,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
 #include <filesystem>
+#include <fstream>
 #include <thread>
 
 using namespace packfoam;
@@ -204,6 +206,28 @@ TEST(Permeability, InterruptedRunCheckpointsAndRestarts)
     EXPECT_TRUE(stopped["interrupted"].get<bool>());
     ASSERT_TRUE(fs::exists(out / "checkpoint.bin"));
     const long stoppedAt = stopped["steps"];
+    {
+        // The same checkpoint as a machine of the other byte order would have written it (its
+        // byte-order mark swapped) is refused with the reason, and is left as it is.
+        const fs::path kept = dir / "checkpoint.keep";
+        fs::copy_file(out / "checkpoint.bin", kept);
+        std::fstream f(out / "checkpoint.bin", std::ios::in | std::ios::out | std::ios::binary);
+        char mark[8];
+        f.seekg(8);
+        f.read(mark, 8);
+        std::reverse(mark, mark + 8);
+        f.seekp(8);
+        f.write(mark, 8);
+        f.close();
+        try {
+            runLbmPermeability(options, true);
+            ADD_FAILURE() << "a byte-swapped checkpoint was accepted";
+        } catch (const IoError& e) {
+            EXPECT_NE(std::string(e.what()).find("other byte order"), std::string::npos) << e.what();
+        }
+        EXPECT_TRUE(fs::exists(out / "checkpoint.bin"));
+        fs::copy_file(kept, out / "checkpoint.bin", fs::copy_options::overwrite_existing);
+    }
     EXPECT_EQ(runLbmPermeability(options, true), RunOutcome::Finished);
     const Json done = readJson(out / "permeability.json");
     EXPECT_TRUE(done["converged"].get<bool>());
@@ -227,12 +251,18 @@ TEST(Permeability, SigintStopsTheRunAndOtherSettingsRefuseItsCheckpoint)
     CaseOptions options;
     options.caseDir = dir;
     // Ignored outside the run, so that a signal that comes late cannot end the test program.
+    // SIGINT every 10 ms until the run returns: it cannot converge (tolerance 1e-15) before the
+    // first one reaches its handler, however fast the kernel.
     const auto previous = std::signal(SIGINT, SIG_IGN);
-    std::jthread interrupter([] {
-        std::this_thread::sleep_for(std::chrono::milliseconds(200));
-        std::raise(SIGINT);
+    std::atomic<bool> finished{false};
+    std::jthread interrupter([&] {
+        while (!finished) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(10));
+            std::raise(SIGINT);
+        }
     });
     const RunOutcome outcome = runLbmPermeability(options);
+    finished = true;
     interrupter.join();
     std::signal(SIGINT, previous);
     ASSERT_EQ(outcome, RunOutcome::Interrupted);
