@@ -182,10 +182,10 @@ private:
     static constexpr int segments = sizeof(R) == 8 ? 3 : 4;   ///< contiguous pieces one Move holds
 
     /// How the odd half-step moves one population of one vector of `lanes` nodes: the lanes
-    /// whose AA targets t_l share t_l - l form one contiguous piece, read and written with one
-    /// masked vector load or store from f + base. In a pore space the targets of a vector fall
-    /// into one to three such pieces (fluid rows broken by walls and by bounced links to x's
-    /// own slots); lanes beyond the first `segments` pieces are gathered (about 1 % of vectors).
+    /// whose AA targets t_l share t_l - l form one contiguous piece, read and written as one
+    /// vector at f + base. In a pore space the targets of a vector fall into one to three such
+    /// pieces (fluid rows broken by walls and by bounced links to x's own slots); lanes beyond
+    /// the first `segments` pieces are gathered (about 1 % of vectors in double, 7 % in float).
     using Mask = std::conditional_t<sizeof(R) == 8, std::uint8_t, std::uint16_t>;
     struct Move {
         std::int32_t base[segments]; ///< t_l - l of the lanes in piece j
@@ -193,7 +193,6 @@ private:
         std::uint8_t whole;          ///< bit j: piece j may be stored as a whole vector (see partition)
     };
     static constexpr Mask allLanes = static_cast<Mask>((std::uint32_t{1} << lanes) - 1);
-
 
     /// Every link closed by anything but halfway bounce-back, in node order, one closure rule:
     /// f_o(x) <- a f_o(x) + b f_q(x) + b2 f*_o(x) + c before x collides, where f_o(x) is the
