@@ -48,6 +48,25 @@ LatticeGeometry randomGeometry(bool cuts = false, bool pressure = false,
     return g;
 }
 
+/// Steps the reference and the fast kernel (double, then float) `steps` steps on g from rest:
+/// their states agree to 1e-12 (double) or 1e-5 (float) of the largest population deviation.
+void expectFastMatchesReference(const LatticeGeometry& g, const CollisionParameters<double>& p, long steps)
+{
+    const SparseLattice lattice(g);
+    for (bool single : {false, true}) {
+        auto reference = makeReferenceKernel(g, p);
+        auto fast = single ? makeAaKernel<float>(lattice, p) : makeAaKernel<double>(lattice, p);
+        reference->advance(steps);
+        fast->advance(steps);
+        const std::vector<double> a = reference->state(), b = fast->state();
+        double scale = 0;
+        for (double v : a) scale = std::max(scale, std::abs(v));
+        ASSERT_GT(scale, 1e-6);
+        for (std::size_t i = 0; i < a.size(); ++i)
+            ASSERT_NEAR(b[i], a[i], (single ? 1e-5 : 1e-12) * scale) << (single ? "float " : "double ") << i;
+    }
+}
+
 struct KernelCase {
     const char* name;
     bool trt;
@@ -112,11 +131,12 @@ INSTANTIATE_TEST_SUITE_P(Kernels, KernelTest,
                                                       WallInterpolation::Bouzidi}),
                          [](const auto& param) { return std::string(param.param.name); });
 
-TEST(AaKernel, MatchesReferenceWhereBlocksMoveAsRuns)
+TEST(AaKernel, MatchesReferenceOnLongFluidRows)
 {
-    // Long fluid rows: whole blocks of nodes whose targets are consecutive take the odd half-step's
-    // vector path, the rest (rows broken by solids and walls) its gathers; both must agree with the
-    // reference, in float and double, with CLI walls and density planes.
+    // Long fluid rows: vectors of nodes whose targets are consecutive move as one piece in the odd
+    // half-step, rows broken by solids and walls as several (and the rare left-over lanes by
+    // gather); all must agree with the reference, in float and double, with CLI walls and
+    // density planes.
     auto g = LatticeGeometry::empty({96, 5, 6}, {true, false, false});
     addRandomSolids(g, 3, 0.01, true, 0.05, 0.95);
     g.pressurePlanes = PressurePlanes{2, 1e-4, -1e-4};
@@ -124,19 +144,7 @@ TEST(AaKernel, MatchesReferenceWhereBlocksMoveAsRuns)
     p.omegaPlus = 1 / 0.9;
     p.omegaMinus = trtOmegaMinus(0.9, 3.0 / 16);
     p.force = {3e-5, 0, 1e-5};
-    const SparseLattice lattice(g);
-    for (bool single : {false, true}) {
-        auto reference = makeReferenceKernel(g, p);
-        auto fast = single ? makeAaKernel<float>(lattice, p) : makeAaKernel<double>(lattice, p);
-        reference->advance(30);
-        fast->advance(30);
-        const std::vector<double> a = reference->state(), b = fast->state();
-        double scale = 0;
-        for (double v : a) scale = std::max(scale, std::abs(v));
-        ASSERT_GT(scale, 1e-6);
-        for (std::size_t i = 0; i < a.size(); ++i)
-            ASSERT_NEAR(b[i], a[i], (single ? 1e-5 : 1e-12) * scale) << (single ? "float " : "double ") << i;
-    }
+    expectFastMatchesReference(g, p, 30);
 }
 
 TEST(AaKernel, ConservesMassWithBounceBack)
@@ -203,21 +211,9 @@ TEST(AaKernel, MatchesReferenceOnSeveralThreads)
     p.omegaPlus = 1 / 0.8;
     p.omegaMinus = trtOmegaMinus(0.8, 3.0 / 16);
     p.force = {1e-5, 2e-5, 3e-5};
-    const SparseLattice lattice(g);
-    ASSERT_GT(lattice.nodeCount(), 65536u);
+    ASSERT_GT(SparseLattice(g).nodeCount(), 65536u);
     const int threads = omp_get_max_threads();
     omp_set_num_threads(3);
-    for (bool single : {false, true}) {
-        auto reference = makeReferenceKernel(g, p);
-        auto fast = single ? makeAaKernel<float>(lattice, p) : makeAaKernel<double>(lattice, p);
-        reference->advance(12);
-        fast->advance(12);
-        const std::vector<double> a = reference->state(), b = fast->state();
-        double scale = 0;
-        for (double v : a) scale = std::max(scale, std::abs(v));
-        ASSERT_GT(scale, 1e-6);
-        for (std::size_t i = 0; i < a.size(); ++i)
-            ASSERT_NEAR(b[i], a[i], (single ? 1e-5 : 1e-12) * scale) << (single ? "float " : "double ") << i;
-    }
+    expectFastMatchesReference(g, p, 12);
     omp_set_num_threads(threads);
 }
