@@ -189,7 +189,7 @@ private:
     using Mask = std::conditional_t<sizeof(R) == 8, std::uint8_t, std::uint16_t>;
     struct Move {
         std::int32_t base[segments]; ///< t_l - l of the lanes in piece j
-        Mask mask[segments];         ///< lanes of piece j (0: unused)
+        Mask mask[segments];         ///< lanes of piece j (0: unused, then base[j] = base[0])
         std::uint8_t whole;          ///< bit j: piece j may be stored as a whole vector (see partition)
     };
     static constexpr Mask allLanes = static_cast<Mask>((std::uint32_t{1} << lanes) - 1);
@@ -418,6 +418,9 @@ private:
                     }
                     m.mask[j] = static_cast<Mask>(m.mask[j] | (Mask{1} << l));
                 }
+                // Unused pieces: piece 0's place with no lanes, so that every piece is moved without
+                // a branch on how many there are (blending nothing in, writing back what is there).
+                for (int j = used; j < segments; ++j) m.base[j] = m.base[0];
                 if (restLanes(m)) {
                     const std::size_t i = v * 18 + static_cast<std::size_t>(q - 1);
                     restMoves_[i / 36] |= std::uint64_t{1} << (i % 36);
@@ -455,14 +458,14 @@ private:
         if constexpr (sizeof(R) == 8) {
             __m512d v = _mm512_loadu_pd(f + m.base[0]);
             for (int j = 1; j < segments; ++j)
-                if (m.mask[j]) v = _mm512_mask_blend_pd(m.mask[j], v, _mm512_loadu_pd(f + m.base[j]));
+                v = _mm512_mask_blend_pd(m.mask[j], v, _mm512_loadu_pd(f + m.base[j]));
             if (const Mask rest = restLanes(m))
                 v = _mm512_mask_i32gather_pd(v, rest, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(restSlots(i))), f, 8);
             _mm512_storeu_pd(out, v);
         } else {
             __m512 v = _mm512_loadu_ps(f + m.base[0]);
             for (int j = 1; j < segments; ++j)
-                if (m.mask[j]) v = _mm512_mask_blend_ps(m.mask[j], v, _mm512_loadu_ps(f + m.base[j]));
+                v = _mm512_mask_blend_ps(m.mask[j], v, _mm512_loadu_ps(f + m.base[j]));
             if (const Mask rest = restLanes(m))
                 v = _mm512_mask_i32gather_ps(v, rest, _mm512_loadu_si512(restSlots(i)), f, 4);
             _mm512_storeu_ps(out, v);
@@ -493,7 +496,6 @@ private:
                 return;
             }
             for (int j = 0; j < segments; ++j) {
-                if (!m.mask[j]) continue;
                 R* to = f + m.base[j];
                 if (m.whole >> j & 1u)
                     _mm512_storeu_pd(to, _mm512_mask_blend_pd(m.mask[j], _mm512_loadu_pd(to), v));
@@ -509,7 +511,6 @@ private:
                 return;
             }
             for (int j = 0; j < segments; ++j) {
-                if (!m.mask[j]) continue;
                 R* to = f + m.base[j];
                 if (m.whole >> j & 1u)
                     _mm512_storeu_ps(to, _mm512_mask_blend_ps(m.mask[j], _mm512_loadu_ps(to), v));
@@ -568,7 +569,7 @@ private:
                     Move& m = moves_[i];
                     m.whole = 0;
                     for (int j = 0; j < segments; ++j) {
-                        bool whole = m.mask[j] != 0;
+                        bool whole = true;
                         for (std::size_t l = 0; l < lanes && whole; ++l) {
                             if (m.mask[j] >> l & 1u) continue;
                             const std::uint16_t o = owner[static_cast<std::size_t>(m.base[j]) + l];
