@@ -564,6 +564,14 @@ std::array<Vec3, 2> Dictionary::getCorners(std::string_view key) const
     return corners;
 }
 
+std::array<Vec3, 2> Dictionary::getCornersNeededBy(std::string_view key, std::string_view needer) const
+{
+    if (!found(key))
+        fail(needer, "\"" + getWord(needer) + "\" needs the box it fills: add " + std::string(key) +
+                         " ((x0 y0 z0) (x1 y1 z1)); in metres.");
+    return getCorners(key);
+}
+
 namespace {
 std::size_t editDistance(std::string_view a, std::string_view b)
 {

@@ -63,6 +63,44 @@ std::size_t paddedStride(std::size_t count, std::size_t elementBytes)
     return ((count + perPage - 1) / perPage) * perPage + perLine;
 }
 
+#if defined(__AVX512F__)
+/// One 64-byte vector of R and the AVX-512 operations the odd half-step's moves use.
+template <class R>
+struct Zmm;
+template <>
+struct Zmm<double> {
+    using V = __m512d;
+    static V load(const double* p) { return _mm512_loadu_pd(p); }
+    static void store(double* p, V v) { _mm512_storeu_pd(p, v); }
+    static V blend(__mmask8 m, V a, V b) { return _mm512_mask_blend_pd(m, a, b); }
+    static void storeMasked(double* p, __mmask8 m, V v) { _mm512_mask_storeu_pd(p, m, v); }
+    static V gather(V v, __mmask8 m, const std::int32_t* t, const double* f)
+    {
+        return _mm512_mask_i32gather_pd(v, m, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(t)), f, 8);
+    }
+    static void scatter(double* f, __mmask8 m, const std::int32_t* t, V v)
+    {
+        _mm512_mask_i32scatter_pd(f, m, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(t)), v, 8);
+    }
+};
+template <>
+struct Zmm<float> {
+    using V = __m512;
+    static V load(const float* p) { return _mm512_loadu_ps(p); }
+    static void store(float* p, V v) { _mm512_storeu_ps(p, v); }
+    static V blend(__mmask16 m, V a, V b) { return _mm512_mask_blend_ps(m, a, b); }
+    static void storeMasked(float* p, __mmask16 m, V v) { _mm512_mask_storeu_ps(p, m, v); }
+    static V gather(V v, __mmask16 m, const std::int32_t* t, const float* f)
+    {
+        return _mm512_mask_i32gather_ps(v, m, _mm512_loadu_si512(t), f, 4);
+    }
+    static void scatter(float* f, __mmask16 m, const std::int32_t* t, V v)
+    {
+        _mm512_mask_i32scatter_ps(f, m, _mm512_loadu_si512(t), v, 4);
+    }
+};
+#endif
+
 template <class R>
 class AaKernel final : public Kernel {
 public:
@@ -455,21 +493,11 @@ private:
     {
         const Move& m = moves[i];
 #if defined(__AVX512F__)
-        if constexpr (sizeof(R) == 8) {
-            __m512d v = _mm512_loadu_pd(f + m.base[0]);
-            for (int j = 1; j < segments; ++j)
-                v = _mm512_mask_blend_pd(m.mask[j], v, _mm512_loadu_pd(f + m.base[j]));
-            if (const Mask rest = restLanes(m))
-                v = _mm512_mask_i32gather_pd(v, rest, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(restSlots(i))), f, 8);
-            _mm512_storeu_pd(out, v);
-        } else {
-            __m512 v = _mm512_loadu_ps(f + m.base[0]);
-            for (int j = 1; j < segments; ++j)
-                v = _mm512_mask_blend_ps(m.mask[j], v, _mm512_loadu_ps(f + m.base[j]));
-            if (const Mask rest = restLanes(m))
-                v = _mm512_mask_i32gather_ps(v, rest, _mm512_loadu_si512(restSlots(i)), f, 4);
-            _mm512_storeu_ps(out, v);
-        }
+        using Z = Zmm<R>;
+        auto v = Z::load(f + m.base[0]);
+        for (int j = 1; j < segments; ++j) v = Z::blend(m.mask[j], v, Z::load(f + m.base[j]));
+        if (const Mask rest = restLanes(m)) v = Z::gather(v, rest, restSlots(i), f);
+        Z::store(out, v);
 #else
         for (int j = 0; j < segments; ++j)
             for (std::size_t l = 0; l < lanes; ++l)
@@ -489,36 +517,20 @@ private:
     {
         const Move& m = moves[i];
 #if defined(__AVX512F__)
-        if constexpr (sizeof(R) == 8) {
-            const __m512d v = _mm512_loadu_pd(in);
-            if (m.mask[0] == allLanes) {
-                _mm512_storeu_pd(f + m.base[0], v);
-                return;
-            }
-            for (int j = 0; j < segments; ++j) {
-                R* to = f + m.base[j];
-                if (m.whole >> j & 1u)
-                    _mm512_storeu_pd(to, _mm512_mask_blend_pd(m.mask[j], _mm512_loadu_pd(to), v));
-                else
-                    _mm512_mask_storeu_pd(to, m.mask[j], v);
-            }
-            if (const Mask rest = restLanes(m))
-                _mm512_mask_i32scatter_pd(f, rest, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(restSlots(i))), v, 8);
-        } else {
-            const __m512 v = _mm512_loadu_ps(in);
-            if (m.mask[0] == allLanes) {
-                _mm512_storeu_ps(f + m.base[0], v);
-                return;
-            }
-            for (int j = 0; j < segments; ++j) {
-                R* to = f + m.base[j];
-                if (m.whole >> j & 1u)
-                    _mm512_storeu_ps(to, _mm512_mask_blend_ps(m.mask[j], _mm512_loadu_ps(to), v));
-                else
-                    _mm512_mask_storeu_ps(to, m.mask[j], v);
-            }
-            if (const Mask rest = restLanes(m)) _mm512_mask_i32scatter_ps(f, rest, _mm512_loadu_si512(restSlots(i)), v, 4);
+        using Z = Zmm<R>;
+        const auto v = Z::load(in);
+        if (m.mask[0] == allLanes) {
+            Z::store(f + m.base[0], v);
+            return;
         }
+        for (int j = 0; j < segments; ++j) {
+            R* to = f + m.base[j];
+            if (m.whole >> j & 1u)
+                Z::store(to, Z::blend(m.mask[j], Z::load(to), v));
+            else
+                Z::storeMasked(to, m.mask[j], v);
+        }
+        if (const Mask rest = restLanes(m)) Z::scatter(f, rest, restSlots(i), v);
 #else
         for (int j = 0; j < segments; ++j)
             for (std::size_t l = 0; l < lanes; ++l)

@@ -60,9 +60,7 @@ LbmSettings readLbmSettings(const Dictionary& d)
         s.surface = *surface;
         // bounds: ((x0 y0 z0) (x1 y1 z1)) [m]; the box of a surface case, x0 < x1 etc.; required
         // with surface. Its periodic axes follow sides and drive, as for a voxel image.
-        if (!d.found("bounds"))
-            d.fail("surface", "\"" + *surface + "\" needs the box it fills: add bounds ((x0 y0 z0) (x1 y1 z1)); in metres.");
-        const auto corners = d.getCorners("bounds");
+        const auto corners = d.getCornersNeededBy("bounds", "surface");
         s.boundsLower = corners[0];
         s.boundsUpper = corners[1];
     } else if (d.found("bounds")) {

@@ -125,4 +125,14 @@ TEST(Dictionary, CornersOfABox)
         EXPECT_THAT(e.what(), ::testing::HasSubstr("upper corner y"));
     }
     EXPECT_THROW((void)d.getCorners("three"), packfoam::InputError);
+    // A box that another entry needs: its absence is reported at that entry, with the fix.
+    const auto s = parse("surface \"solid.stl\";\nbounds ((0 0 0) (1 1 1));\n");
+    EXPECT_DOUBLE_EQ(s.getCornersNeededBy("bounds", "surface")[1].x, 1);
+    try {
+        (void)parse("surface \"solid.stl\";\n").getCornersNeededBy("bounds", "surface");
+        FAIL() << "expected an InputError";
+    } catch (const packfoam::InputError& e) {
+        EXPECT_THAT(e.what(), ::testing::HasSubstr("packDict:1"));
+        EXPECT_THAT(e.what(), ::testing::HasSubstr("\"solid.stl\" needs the box it fills: add bounds"));
+    }
 }

@@ -67,9 +67,7 @@ PoreMeshSettings readPoreMeshSettings(const Dictionary& dict)
     s.maxIterations = static_cast<int>(dict.getIntOr("maxIterations", 20000, Range::closed(100, 1e6)));
     if (auto surface = dict.findWord("surface")) {
         s.surface = *surface;
-        if (!dict.found("bounds"))
-            dict.fail("surface", "\"" + *surface + "\" needs the box it fills: add bounds ((x0 y0 z0) (x1 y1 z1)); in metres.");
-        const auto corners = dict.getCorners("bounds");
+        const auto corners = dict.getCornersNeededBy("bounds", "surface");
         s.boundsLower = corners[0];
         s.boundsUpper = corners[1];
         if (s.contacts != Contacts::raw)

@@ -109,6 +109,9 @@ public:
     std::vector<std::vector<double>> getTable(std::string_view key, std::size_t columns) const;
     /// Two corners of a box, `((x0 y0 z0) (x1 y1 z1))`, lower first, upper above it on every axis.
     std::array<Vec3, 2> getCorners(std::string_view key) const;
+    /// The box `key` that the entry `needer` (a word, e.g. a surface file) needs; if `key` is
+    /// missing, the error names `needer`'s value and how to add the box.
+    std::array<Vec3, 2> getCornersNeededBy(std::string_view key, std::string_view needer) const;
 
     /// Keys that were never read: likely typos. Each gets a warning naming file:line and,
     /// where one is close, the key that was probably meant among `known`.
