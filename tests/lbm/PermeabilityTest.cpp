@@ -16,6 +16,7 @@
 #include <atomic>
 #include <chrono>
 #include <csignal>
+#include <signal.h>
 #include <filesystem>
 #include <fstream>
 #include <thread>
@@ -250,15 +251,20 @@ TEST(Permeability, SigintStopsTheRunAndOtherSettingsRefuseItsCheckpoint)
                                             "maxSteps 100000; checkInterval 10; writeFields false;", 3e-4);
     CaseOptions options;
     options.caseDir = dir;
-    // Ignored outside the run, so that a signal that comes late cannot end the test program.
-    // SIGINT every 10 ms until the run returns: it cannot converge (tolerance 1e-15) before the
-    // first one reaches its handler, however fast the kernel.
+    // Ignored outside the run, so that no signal can end the test program. The run's handler
+    // turns a second SIGINT into "end the process", so exactly one is raised, as soon as the
+    // run has installed its handler (tolerance 1e-15 keeps it from converging that soon).
     const auto previous = std::signal(SIGINT, SIG_IGN);
     std::atomic<bool> finished{false};
     std::jthread interrupter([&] {
         while (!finished) {
-            std::this_thread::sleep_for(std::chrono::milliseconds(10));
-            std::raise(SIGINT);
+            struct sigaction current {};
+            sigaction(SIGINT, nullptr, &current);
+            if (current.sa_handler != SIG_IGN) {
+                std::raise(SIGINT);
+                return;
+            }
+            std::this_thread::yield();
         }
     });
     const RunOutcome outcome = runLbmPermeability(options);
