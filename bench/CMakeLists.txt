@@ -13,3 +13,14 @@ foreach(source ${bench_sources})
   endif()
   target_link_libraries(${name} PRIVATE ${module} benchmark::benchmark packfoam_native)
 endforeach()
+
+# LbmCompareBench times a second copy of the AA kernel against the project's in one process
+# (bench/README.md). The copy is compiled from PACKFOAM_CANDIDATE_KERNEL with its two exported
+# functions renamed, so that both can be linked into one program.
+set(PACKFOAM_CANDIDATE_KERNEL ${PROJECT_SOURCE_DIR}/lbm/src/AaKernel.cpp CACHE FILEPATH
+    "kernel source that LbmCompareBench times against lbm/src/AaKernel.cpp")
+add_library(packfoam_candidate_kernel OBJECT ${PACKFOAM_CANDIDATE_KERNEL})
+target_compile_definitions(packfoam_candidate_kernel PRIVATE
+  makeAaKernel=makeCandidateKernel checkStateSize=candidateCheckStateSize)
+target_link_libraries(packfoam_candidate_kernel PRIVATE packfoam::lbm packfoam_native)
+target_link_libraries(LbmCompareBench PRIVATE packfoam_candidate_kernel)

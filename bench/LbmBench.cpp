@@ -2,8 +2,7 @@
 // double, 1 and 2 threads, halfway walls and CLI interpolated walls (Ginzburg & d'Humieres 2003),
 // next to a STREAM triad (McCalpin 1995) measured in the same run.
 // Prints a markdown table for docs/benchmarks.md ("## LBM"). Usage: LbmBench [cells] [steps]
-#include "packfoam/core/Voxeliser.hpp"
-#include "packfoam/lbm/Kernel.hpp"
+#include "LbmPack.hpp"
 
 #include <omp.h>
 
@@ -12,7 +11,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <random>
 #include <vector>
 
 using namespace packfoam;
@@ -20,28 +18,6 @@ using namespace packfoam::lbm;
 using Clock = std::chrono::steady_clock;
 
 namespace {
-
-/// Random sequential addition of equal spheres (radius `r`, unit periodic box) up to `fraction`.
-Packing randomPack(double r, double fraction, unsigned seed)
-{
-    Packing p;
-    p.box.length = {1, 1, 1};
-    p.box.periodic = {true, true, true};
-    std::mt19937_64 rng(seed);
-    std::uniform_real_distribution<double> u(0, 1);
-    const std::size_t target = static_cast<std::size_t>(fraction / sphereVolume(r));
-    for (std::size_t tries = 0; p.spheres.size() < target && tries < 1000000; ++tries) {
-        const Vec3 c{u(rng), u(rng), u(rng)};
-        bool free = true;
-        for (const auto& s : p.spheres)
-            if (norm(p.box.separation(c, s.centre)) < 2 * r) {
-                free = false;
-                break;
-            }
-        if (free) p.spheres.push_back({c, r});
-    }
-    return p;
-}
 
 /// STREAM triad a = b + s c, best of 5, bytes = 3 * 8 per element [GB/s].
 double streamTriad(int threads)
@@ -86,22 +62,11 @@ int main(int argc, char** argv)
 {
     const int cells = argc > 1 ? std::atoi(argv[1]) : 128;
     const int steps = argc > 2 ? std::atoi(argv[2]) : 20;
-    // 128^3 cells, sphere radius 6 cells, solid fraction 0.30 (about 700 spheres).
-    const Packing pack = randomPack(6.0 / 128, 0.30, 1);
-    const VoxelGrid grid = voxelise(pack, cells);
-    const auto geometry = LatticeGeometry::fromVoxels(grid, {true, true, true});
-    const SparseLattice lattice(geometry);
-    auto cutGeometry = geometry; // the same pack with CLI walls at the exact sphere surfaces
-    cutGeometry.wallCuts = computeWallCuts(pack, geometry, grid.spacing);
-    const SparseLattice cutLattice(cutGeometry);
-    std::printf("pack: %zu spheres, %d^3 cells, porosity %.3f, %zu fluid nodes\n\n", pack.spheres.size(), cells,
-                geometry.porosity(), lattice.nodeCount());
-    CollisionParameters<double> p;
-    p.omegaPlus = 1.0;
-    p.omegaMinus = trtOmegaMinus(1.0, 3.0 / 16);
-    p.force = {0, 0, 1e-6};
-    std::printf("%zu wall cuts (%.2f per fluid node)\n\n", cutGeometry.wallCuts.size(),
-                static_cast<double>(cutGeometry.wallCuts.size()) / static_cast<double>(lattice.nodeCount()));
+    const bench::LbmPack b(cells);
+    std::printf("pack: %zu spheres, %d^3 cells, porosity %.3f, %zu fluid nodes\n\n", b.pack.spheres.size(), cells,
+                b.geometry.porosity(), b.lattice.nodeCount());
+    std::printf("%zu wall cuts (%.2f per fluid node)\n\n", b.cutGeometry.wallCuts.size(),
+                static_cast<double>(b.cutGeometry.wallCuts.size()) / static_cast<double>(b.lattice.nodeCount()));
     std::printf("| threads | STREAM triad GB/s | precision | walls | MLUPS best | MLUPS median | bytes/node | "
                 "effective GB/s (19*2*value) | fraction of triad |\n|---|---|---|---|---|---|---|---|---|\n");
     for (int threads : {1, 2}) {
@@ -109,8 +74,8 @@ int main(int argc, char** argv)
         const double triad = streamTriad(threads);
         for (int cli = 0; cli < 2; ++cli)
             for (int single = 0; single < 2; ++single) {
-                const SparseLattice& l = cli ? cutLattice : lattice;
-                auto k = single ? makeAaKernel<float>(l, p) : makeAaKernel<double>(l, p);
+                const SparseLattice& l = b.walls(cli);
+                auto k = single ? makeAaKernel<float>(l, b.parameters) : makeAaKernel<double>(l, b.parameters);
                 const auto [best, median] = kernelMlups(k, steps, 5);
                 const double bytes = single ? 4 : 8;
                 const double effective = best * 1e6 * 19 * 2 * bytes * 1e-9;
