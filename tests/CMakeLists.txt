@@ -1,5 +1,6 @@
 # Tests mirror the modules: tests/<module>/<Type>Test.cpp tests <module>/src/<Type>.cpp.
 # Each file is its own executable so that one crash cannot hide the others' results.
+# tests/support/: helpers shared by the test files (no tests of their own).
 # Labels: unit (default), validation (physics against exact results), foam (needs OpenFOAM).
 include(GoogleTest)
 
@@ -19,6 +20,7 @@ function(packfoam_add_tests folder)
     endif()
     add_executable(${name} ${source})
     target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main GTest::gmock packfoam_warnings)
+    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
     target_compile_definitions(${name} PRIVATE
       PACKFOAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PACKFOAM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
     set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)

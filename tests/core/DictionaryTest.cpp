@@ -5,6 +5,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "TestSupport.hpp"
+
 #include <filesystem>
 #include <fstream>
 
@@ -13,16 +15,6 @@ using ::testing::HasSubstr;
 
 namespace {
 Dictionary parse(const std::string& text) { return Dictionary::parse(text, "packDict"); }
-
-std::string errorOf(const std::function<void()>& f)
-{
-    try {
-        f();
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    return "no error";
-}
 } // namespace
 
 TEST(Dictionary, ReadsScalarsWordsStringsListsAndSubDictionaries)
@@ -67,7 +59,7 @@ TEST(Dictionary, SubstitutesVariablesAndLaterEntriesWin)
     const auto d = parse("r 0.2; inner { a $r; } a 1; a 2;");
     EXPECT_DOUBLE_EQ(d.subDict("inner").getScalar("a"), 0.2);
     EXPECT_DOUBLE_EQ(d.getScalar("a"), 2);
-    EXPECT_THAT(errorOf([] { parse("a $nothing;"); }), HasSubstr("$nothing is not defined"));
+    EXPECT_THAT(test::errorOf<InputError>([] { parse("a $nothing;"); }), HasSubstr("$nothing is not defined"));
 }
 
 TEST(Dictionary, IncludesFilesRelativeToTheIncludingFile)
@@ -83,31 +75,31 @@ TEST(Dictionary, IncludesFilesRelativeToTheIncludingFile)
 
 TEST(Dictionary, ErrorsNameFileLineKeyFoundAndAllowed)
 {
-    EXPECT_THAT(errorOf([] { parse("a 1;\nvolumeFraction abc;").getScalar("volumeFraction"); }),
+    EXPECT_THAT(test::errorOf<InputError>([] { parse("a 1;\nvolumeFraction abc;").getScalar("volumeFraction"); }),
                 HasSubstr("packDict:2: volumeFraction expected a number, found word 'abc'"));
-    EXPECT_THAT(errorOf([] { parse("\nvolumeFraction 1.2;").getScalar("volumeFraction", Range::open(0, 1)); }),
+    EXPECT_THAT(test::errorOf<InputError>([] { parse("\nvolumeFraction 1.2;").getScalar("volumeFraction", Range::open(0, 1)); }),
                 HasSubstr("packDict:2: volumeFraction 1.2 is out of range; allowed: (0, 1)"));
-    EXPECT_THAT(errorOf([] { parse("x { }").subDict("x").getScalar("min"); }),
+    EXPECT_THAT(test::errorOf<InputError>([] { parse("x { }").subDict("x").getScalar("min"); }),
                 HasSubstr("required key 'min' is missing in sub-dictionary 'x'"));
-    EXPECT_THAT(errorOf([] { parse("r { min -1; }").subDict("r").getScalar("min", Range::positive()); }),
+    EXPECT_THAT(test::errorOf<InputError>([] { parse("r { min -1; }").subDict("r").getScalar("min", Range::positive()); }),
                 HasSubstr("r.min -1 is out of range; allowed: > 0"));
-    EXPECT_THAT(errorOf([] { parse("sides walls;").getChoice("sides", {"wall", "periodic"}); }),
+    EXPECT_THAT(test::errorOf<InputError>([] { parse("sides walls;").getChoice("sides", {"wall", "periodic"}); }),
                 HasSubstr("'walls' is not allowed; use one of: wall | periodic"));
-    EXPECT_THAT(errorOf([] { parse("a 1\nb 2;").getScalar("a"); }), HasSubstr("has 3 values"));
-    EXPECT_THAT(errorOf([] { parse("domain (1 2);").getScalarList("domain", 3); }), HasSubstr("expected 3"));
-    EXPECT_THAT(errorOf([] { parse("n 2.5;").getInt("n"); }), HasSubstr("expected a whole number"));
-    EXPECT_THAT(errorOf([] { parse("b maybe;").getBool("b"); }), HasSubstr("expected true or false"));
+    EXPECT_THAT(test::errorOf<InputError>([] { parse("a 1\nb 2;").getScalar("a"); }), HasSubstr("has 3 values"));
+    EXPECT_THAT(test::errorOf<InputError>([] { parse("domain (1 2);").getScalarList("domain", 3); }), HasSubstr("expected 3"));
+    EXPECT_THAT(test::errorOf<InputError>([] { parse("n 2.5;").getInt("n"); }), HasSubstr("expected a whole number"));
+    EXPECT_THAT(test::errorOf<InputError>([] { parse("b maybe;").getBool("b"); }), HasSubstr("expected true or false"));
 }
 
 TEST(Dictionary, SyntaxErrorsNameTheLine)
 {
-    EXPECT_THAT(errorOf([] { parse("a 1;\nb 2"); }), HasSubstr("packDict:2: entry 'b' has no closing ';'"));
-    EXPECT_THAT(errorOf([] { parse("a {\n b 1;\n"); }), HasSubstr("packDict:1: sub-dictionary 'a' is never closed"));
-    EXPECT_THAT(errorOf([] { parse("a (1 2;"); }), HasSubstr("unexpected ';' inside a list"));
-    EXPECT_THAT(errorOf([] { parse("a 1; }"); }), HasSubstr("remove the extra }"));
-    EXPECT_THAT(errorOf([] { parse("/* open"); }), HasSubstr("never closed"));
-    EXPECT_THAT(errorOf([] { parse("a \"open;"); }), HasSubstr("unterminated string"));
-    EXPECT_THAT(errorOf([] { parse("#calc \"1+1\";"); }), HasSubstr("#calc is not supported"));
+    EXPECT_THAT(test::errorOf<InputError>([] { parse("a 1;\nb 2"); }), HasSubstr("packDict:2: entry 'b' has no closing ';'"));
+    EXPECT_THAT(test::errorOf<InputError>([] { parse("a {\n b 1;\n"); }), HasSubstr("packDict:1: sub-dictionary 'a' is never closed"));
+    EXPECT_THAT(test::errorOf<InputError>([] { parse("a (1 2;"); }), HasSubstr("unexpected ';' inside a list"));
+    EXPECT_THAT(test::errorOf<InputError>([] { parse("a 1; }"); }), HasSubstr("remove the extra }"));
+    EXPECT_THAT(test::errorOf<InputError>([] { parse("/* open"); }), HasSubstr("never closed"));
+    EXPECT_THAT(test::errorOf<InputError>([] { parse("a \"open;"); }), HasSubstr("unterminated string"));
+    EXPECT_THAT(test::errorOf<InputError>([] { parse("#calc \"1+1\";"); }), HasSubstr("#calc is not supported"));
     EXPECT_THROW(Dictionary::readFile("/nonexistent/packDict"), IoError);
 }
 

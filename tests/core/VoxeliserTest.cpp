@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "TestSupport.hpp"
+
 #include <cmath>
 #include <filesystem>
 #include <numbers>
@@ -127,21 +129,10 @@ TEST(Voxeliser, BadArgumentsAreRefused)
     EXPECT_THROW(solidFraction(p, voxelise(p, 4), 7), InputError);
 }
 
-namespace {
-
-std::filesystem::path scratch(const std::string& name)
-{
-    const auto dir = std::filesystem::temp_directory_path() / ("packfoam_voxels_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(dir);
-    return dir / name;
-}
-
-} // namespace
-
 TEST(VoxelImage, VtiRoundTrip)
 {
     const VoxelGrid grid = voxelise(cube(1e-3, true, {{{3e-4, 5e-4, 6e-4}, 2.5e-4}}), 10);
-    const auto file = scratch("voxels.vti");
+    const auto file = test::scratchFile("voxels", "voxels.vti");
     std::vector<float> other(grid.cellCount(), 1.5f);
     writeVti(file, grid.cells, {grid.spacing, grid.spacing, grid.spacing}, {0, 0, 0},
              {VtkArray{"other", 1, other}, VtkArray{"solid", 1, grid.solid}});
@@ -157,7 +148,7 @@ TEST(VoxelImage, VtiRoundTrip)
 
 TEST(VoxelImage, RawNeedsMatchingDims)
 {
-    const auto file = scratch("voxels.raw");
+    const auto file = test::scratchFile("voxels", "voxels.raw");
     std::string bytes(4 * 3 * 2, '\0');
     bytes[1] = 1;                 // cell (1, 0, 0)
     bytes[4 * 3 + 2] = char(255); // cell (2, 0, 1)
@@ -173,6 +164,6 @@ TEST(VoxelImage, RawNeedsMatchingDims)
         EXPECT_NE(std::string(e.what()).find("dims"), std::string::npos) << e.what();
     }
     EXPECT_THROW(readRawVoxels(file, {4, 3, 2}, 0), InputError);
-    EXPECT_THROW(readRawVoxels(scratch("absent.raw"), {4, 3, 2}, 1e-5), IoError);
+    EXPECT_THROW(readRawVoxels(test::scratchFile("voxels", "absent.raw"), {4, 3, 2}, 1e-5), IoError);
     std::filesystem::remove(file);
 }

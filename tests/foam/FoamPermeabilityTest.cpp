@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "TestSupport.hpp"
+
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -17,13 +19,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path freshDir(const std::string& name)
-{
-    const fs::path d = fs::temp_directory_path() / ("packfoam-" + name + "-" + std::to_string(::getpid()));
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
-}
+using test::freshDir;
 
 /// A flow rate approaching qInf like 1 - exp(-n / tau), as SIMPLE iterations do.
 void writeSeries(const fs::path& file, const std::string& column, int from, int to, double qInf, double tau)

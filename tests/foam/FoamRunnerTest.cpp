@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "TestSupport.hpp"
+
 #include <cstdlib>
 #include <filesystem>
 
@@ -15,29 +17,14 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string errorOf(const std::function<void()>& f)
-{
-    try {
-        f();
-    } catch (const ExternalError& e) {
-        return e.what();
-    }
-    return "no error";
-}
 
-fs::path freshDir(const std::string& name)
-{
-    const fs::path d = fs::temp_directory_path() / ("packfoam-" + name + "-" + std::to_string(::getpid()));
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
-}
+using test::freshDir;
 
 } // namespace
 
 TEST(FoamRunner, MissingOpenFoamGivesTheInstallLine)
 {
-    const std::string m = errorOf([] { requireOpenFoam({"noSuchFoamProgramX"}); });
+    const std::string m = test::errorOf<ExternalError>([] { requireOpenFoam({"noSuchFoamProgramX"}); });
     EXPECT_NE(m.find("noSuchFoamProgramX"), std::string::npos) << m;
     EXPECT_NE(m.find("apt-get install -y openfoam"), std::string::npos) << m;
     EXPECT_FALSE(openFoamAvailable({"noSuchFoamProgramX"}));
@@ -46,7 +33,7 @@ TEST(FoamRunner, MissingOpenFoamGivesTheInstallLine)
 TEST(FoamRunner, AFailedRunNamesTheProgramAndItsLog)
 {
     const fs::path dir = freshDir("runner-fail");
-    const std::string m = errorOf([&] { runFoam(dir, {"false", {}, "", 1}); });
+    const std::string m = test::errorOf<ExternalError>([&] { runFoam(dir, {"false", {}, "", 1}); });
     EXPECT_NE(m.find("false failed (exit 1)"), std::string::npos) << m;
     EXPECT_NE(m.find("log.false"), std::string::npos) << m;
     fs::remove_all(dir);
@@ -66,7 +53,7 @@ TEST(FoamRunner, OutputGoesToTheLogInTheCaseFolder)
 TEST(FoamRunner, AFatalErrorInTheLogIsAFailureEvenWithExitZero)
 {
     const fs::path dir = freshDir("runner-fatal");
-    const std::string m = errorOf([&] { runFoam(dir, {"sh", {"-c", "echo '--> FOAM FATAL ERROR:'"}, "log.fake", 1}); });
+    const std::string m = test::errorOf<ExternalError>([&] { runFoam(dir, {"sh", {"-c", "echo '--> FOAM FATAL ERROR:'"}, "log.fake", 1}); });
     EXPECT_NE(m.find("FOAM FATAL"), std::string::npos) << m;
     fs::remove_all(dir);
 }

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "TestSupport.hpp"
+
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -31,13 +33,7 @@ Packing simpleCubic(double c, bool periodic)
     return p;
 }
 
-fs::path freshDir(const std::string& name)
-{
-    const fs::path d = fs::temp_directory_path() / ("packfoam-" + name + "-" + std::to_string(::getpid()));
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
-}
+using test::freshDir;
 
 } // namespace
 

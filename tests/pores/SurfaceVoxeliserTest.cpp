@@ -7,6 +7,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "TestSupport.hpp"
+
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -17,12 +19,6 @@ using ::testing::HasSubstr;
 
 namespace {
 
-std::filesystem::path tempFile(const std::string& name)
-{
-    const auto dir = std::filesystem::temp_directory_path() / ("packfoam-pores-" + std::to_string(::getpid()));
-    std::filesystem::create_directories(dir);
-    return dir / name;
-}
 
 std::string errorOf(const TriangleMesh& mesh)
 {
@@ -41,7 +37,7 @@ TEST(SurfaceVoxeliser, SphereMatchesTheAnalyticVoxelisationOutsideTheFacetBand)
     const Vec3 c{0.52e-3, 0.47e-3, 0.5e-3};
     const double r = 0.33e-3;
     const TriangleMesh mesh = sphereMesh(c, r, 3);
-    const auto file = tempFile("sphere.stl");
+    const auto file = test::scratchFile("pores", "sphere.stl");
     writeStlBinary(file, mesh, "sphere");
     const TriangleMesh back = readStl(file);
     EXPECT_EQ(back.vertices.size(), mesh.vertices.size()); // shared vertices merged again
@@ -82,7 +78,7 @@ TEST(SurfaceVoxeliser, SphereMatchesTheAnalyticVoxelisationOutsideTheFacetBand)
 
 TEST(SurfaceVoxeliser, ReadsAsciiStl)
 {
-    const auto file = tempFile("tet.stl");
+    const auto file = test::scratchFile("pores", "tet.stl");
     // A tetrahedron with outward winding, as ASCII STL.
     writeTextFile(file, "solid tet\n"
                         "facet normal 0 0 -1\n outer loop\n vertex 0 0 0\n vertex 0 1 0\n vertex 1 0 0\n endloop\nendfacet\n"
