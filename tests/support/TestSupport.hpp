@@ -1,4 +1,4 @@
-// What many tests need and none tests: scratch folders and the message of an expected error.
+// Helpers that several test files share: scratch folders and the message of an expected error.
 #pragma once
 
 #include <unistd.h>
