@@ -95,8 +95,8 @@ LbmSettings readLbmSettings(const Dictionary& d)
     if (boundary == "halfway") s.interpolation.reset();
     else s.interpolation = boundary == "cli" ? WallInterpolation::Central : WallInterpolation::Bouzidi;
     // collision: BGK | TRT; default TRT (viscosity-independent permeability with magic 3/16).
-    const std::string collision = d.getChoice("collision", {"BGK", "TRT", "MRT"}, "TRT");
-    if (collision == "MRT") d.fail("collision", "MRT is not available in this version; use TRT (recommended) or BGK.");
+    if (d.findWord("collision") == "MRT") d.fail("collision", "MRT is not available in this version; use TRT (recommended) or BGK.");
+    const std::string collision = d.getChoice("collision", {"BGK", "TRT"}, "TRT");
     s.solver.collision = collision == "BGK" ? CollisionModel::Bgk : CollisionModel::Trt;
     // tau: relaxation time, > 0.5; nu = (tau - 1/2)/3 lattice units; default 1 (the paper).
     s.solver.tau = d.getScalarOr("tau", 1.0);

@@ -380,7 +380,7 @@ std::vector<GridConvergence> computeGridConvergence(const std::vector<ReportRow>
         g.fineChange = std::abs(e21 / phi1);
         const double denom = std::pow(r21, p) - 1;
         g.extrapolated = (std::pow(r21, p) * phi1 - phi2) / denom;
-        g.gci = 1.25 * std::abs(e21 / phi1) / denom;
+        g.gci = 1.25 * g.fineChange / denom;
         g.resolutions = {*s[0]->resolution, *s[1]->resolution, *s[2]->resolution};
         if (std::isfinite(g.order) && std::isfinite(g.extrapolated) && std::isfinite(g.gci)) out.push_back(g);
     }
@@ -441,7 +441,7 @@ std::string formatReportMarkdown(const ReportSettings& settings, const std::vect
             if (g.orderAboveScheme)
                 notes += "- " + g.series + ": observed order " + formatNumber(g.order, 3) +
                          " is above any scheme here (second order at most): these grids are not in the asymptotic "
-                         "range, or another error (such as fluid the mesh loses) changes with them. The GCI is no "
+                         "range, or another error changes with them (for a mesh, the fluid it loses). The GCI is no "
                          "error bound; the two finest grids differ by " + percent(g.fineChange).substr(1) + ".\n";
             md << "| " << g.series << " | " << res << " | " << formatNumber(g.order, 3) << " | "
                << formatNumber(g.extrapolated, 5) << " | "
