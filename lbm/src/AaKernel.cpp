@@ -104,8 +104,8 @@ struct Zmm<float> {
 template <class R>
 class AaKernel final : public Kernel {
 public:
-    AaKernel(const SparseLattice& lattice, const CollisionParameters<double>& p)
-        : nodes_(lattice.nodeCount()), stride_(paddedStride(nodes_, sizeof(R))), f_(19 * stride_)
+    AaKernel(const SparseLattice& lattice, const CollisionParameters<double>& p, bool fuse)
+        : nodes_(lattice.nodeCount()), stride_(paddedStride(nodes_, sizeof(R))), f_(19 * stride_), fuse_(fuse)
     {
         p_.omegaPlus = static_cast<R>(p.omegaPlus);
         p_.omegaMinus = static_cast<R>(p.omegaMinus);
@@ -148,10 +148,16 @@ public:
         if (team != team_) partition(team);
         steps += steps % 2;
         for (long s = 0; s < steps; s += 2) {
-            halfStep<false>();
-            halfStep<true>();
+            if (lag_ > 0) {
+                fusedSteps();
+            } else {
+                halfStep<false>();
+                halfStep<true>();
+            }
         }
     }
+
+    int sweepsPerStepPair() const override { return fuse_ && lag_ > 0 ? 1 : 2; }
 
     FlowMoments moments() const override
     {
@@ -218,6 +224,10 @@ private:
     static constexpr std::size_t lanes = 64 / sizeof(R);      ///< nodes per vector (one cache line of a stream)
     static constexpr std::size_t block = 2 * lanes;           ///< nodes per SIMD block (two lines of each stream)
     static constexpr int segments = sizeof(R) == 8 ? 3 : 4;   ///< contiguous pieces one Move holds
+    /// fusedSteps() alternates even steps of this many blocks with odd steps of as many: block
+    /// by block, the two half-steps' code and streams evicted each other (1.3x slower than two
+    /// plain sweeps); 64 to 512 blocks were equally fast on the benchmark pack.
+    static constexpr std::size_t fusedBatch = 128;
 
     /// How the odd half-step moves one population of one vector of `lanes` nodes: the lanes
     /// whose AA targets t_l share t_l - l form one contiguous piece, read and written as one
@@ -324,9 +334,9 @@ private:
 
     /// Closes the pending links of block k on its gathered populations (before collision).
     /// The targets within a block are distinct and never a source, so the loops are SIMD.
-    void closeLinks(std::size_t k, R (&d)[19][block]) const
+    void closeLinks(std::size_t k, R (&d)[19][block], bool pending) const
     {
-        if (!pending_) return;
+        if (!pending) return;
         R* __restrict dd = &d[0][0];
         {
             const LinkTable& t = central_;
@@ -367,7 +377,7 @@ private:
         const std::size_t begin = k * block, width = std::min(nodes_ - begin, block);
         for (int q = 0; q < 19; ++q)
             for (std::size_t l = 0; l < block; ++l) d[q][l] = l < width ? f[q * stride_ + begin + l] : R(0);
-        closeLinks(k, d);
+        closeLinks(k, d, pending_);
         return width;
     }
 
@@ -389,41 +399,90 @@ private:
         computeMoments(node, p_.force, rhoDev, u);
     }
 
-    /// One half-step over blocks of nodes. Even (Odd = false): read f_q at x, collide, write
-    /// f*_q into slot opposite(q) of x (contiguous). Odd: gather f_q from the slot that
-    /// opposite(q) of x writes to (the neighbour x - c_q's even-step output, or x's own bounced
-    /// value), collide, scatter f*_q to the slot of q, both through the block's moves; each node
-    /// reads and writes the same 19 locations, so nodes never race. Each thread steps its own
-    /// chunk of blocks in order (see partition); a SIMD loop over the block's nodes, the block's
-    /// links closed before and kept after collision. No software prefetch: with the odd step's
-    /// accesses contiguous, the hardware prefetchers do better alone (+5-10 % here).
+    /// One half-step of block k. Even (Odd = false): read f_q at x, collide, write f*_q into
+    /// slot opposite(q) of x (contiguous). Odd: gather f_q from the slot that opposite(q) of x
+    /// writes to (the neighbour x - c_q's even-step output, or x's own bounced value), collide,
+    /// scatter f*_q to the slot of q, both through the block's moves; each node reads and writes
+    /// the same 19 locations, so nodes never race. A SIMD loop over the block's nodes, the
+    /// block's links closed before (if `pending`) and kept after collision. No software
+    /// prefetch: with the odd step's accesses contiguous, the hardware prefetchers do better
+    /// alone (+5-10 % here).
+    template <bool Odd>
+    void stepBlock(R* __restrict f, std::size_t k, const CollisionParameters<R>& p, bool pending)
+    {
+        const std::size_t begin = k * block, width = std::min(nodes_ - begin, block);
+        R d[19][block];
+        if (width == block) {
+            gather<Odd, block>(f, begin, d, block, k * 2 * 18);
+        } else {
+            for (int q = 0; q < 19; ++q)
+                for (std::size_t l = width; l < block; ++l) d[q][l] = R(0); // idle lanes: rest state
+            gather<Odd, 0>(f, begin, d, width);
+        }
+        closeLinks(k, d, pending);
+        collideTrtLanes<R, static_cast<int>(block)>(d, p);
+        saveLinks(k, d);
+        if (width == block)
+            scatter<Odd, block>(f, begin, d, block, k * 2 * 18);
+        else
+            scatter<Odd, 0>(f, begin, d, width);
+    }
+
+    /// One half-step over all blocks, each thread its own chunk in order (see partition).
     template <bool Odd>
     void halfStep()
     {
         R* __restrict f = f_.data();
-        const std::size_t n = nodes_;
         const CollisionParameters<R> p = p_;
         const std::size_t* chunkStart = chunkStart_.data();
         const int team = team_;
+        const bool pending = pending_;
 #pragma omp parallel if (team > 1) num_threads(team)
         for (int chunk = omp_get_thread_num(); chunk < team; chunk += omp_get_num_threads())
-        for (std::size_t k = chunkStart[chunk]; k < chunkStart[chunk + 1]; ++k) {
-            const std::size_t begin = k * block, width = std::min(n - begin, block);
-            R d[19][block];
-            if (width == block) {
-                gather<Odd, block>(f, begin, d, block, k * 2 * 18);
-            } else {
-                for (int q = 0; q < 19; ++q)
-                    for (std::size_t l = width; l < block; ++l) d[q][l] = R(0); // idle lanes: rest state
-                gather<Odd, 0>(f, begin, d, width);
+            for (std::size_t k = chunkStart[chunk]; k < chunkStart[chunk + 1]; ++k) stepBlock<Odd>(f, k, p, pending);
+        pending_ = true;
+    }
+
+    /// An even and an odd half-step in one sweep over memory (temporal blocking; Wellein et al.
+    /// 2009 for stencils): the odd step of block k follows the even step of block k + lag_, by
+    /// which time every slot k's moves touch (blocks k - lag_ .. k + lag_) has had its even step
+    /// and is still in cache, so each population line comes from memory once per two steps
+    /// instead of twice. Chunk borders: each chunk first steps its last lag_ blocks (even), which
+    /// the next chunk's first odd steps read; after a barrier each chunk sweeps the rest; after a
+    /// second barrier each chunk takes the odd steps it deferred: its last lag_ blocks (they read
+    /// the next chunk's first even steps) and the blocks whose moves reach outside the window
+    /// (the periodic wrap along z, the last partial block). Every half-step of every block runs
+    /// exactly as in halfStep(), in an order that respects what each reads: the same result, bit
+    /// for bit.
+    void fusedSteps()
+    {
+        R* __restrict f = f_.data();
+        const CollisionParameters<R> p = p_;
+        const std::size_t* chunkStart = chunkStart_.data();
+        const std::size_t lag = lag_;
+        const int team = team_;
+        const bool pending = pending_;
+#pragma omp parallel if (team > 1) num_threads(team)
+        {
+            const int first = omp_get_thread_num(), step = omp_get_num_threads();
+            for (int c = first; c < team; c += step)
+                for (std::size_t k = chunkStart[c + 1] - lag; k < chunkStart[c + 1]; ++k)
+                    stepBlock<false>(f, k, p, pending);
+#pragma omp barrier
+            for (int c = first; c < team; c += step) {
+                const std::size_t s = chunkStart[c], evenEnd = chunkStart[c + 1] - lag;
+                const std::size_t e = chunkStart[c + 1];
+                for (std::size_t q0 = s; q0 < e; q0 += fusedBatch) {
+                    const std::size_t q1 = std::min(e, q0 + fusedBatch);
+                    for (std::size_t q = q0; q < std::min(q1, evenEnd); ++q) stepBlock<false>(f, q, p, pending);
+                    for (std::size_t q = std::max(q0, s + lag); q < q1; ++q)
+                        if (!deferred_[q - lag]) stepBlock<true>(f, q - lag, p, true);
+                }
             }
-            closeLinks(k, d);
-            collideTrtLanes<R, static_cast<int>(block)>(d, p);
-            saveLinks(k, d);
-            if (width == block)
-                scatter<Odd, block>(f, begin, d, block, k * 2 * 18);
-            else
-                scatter<Odd, 0>(f, begin, d, width);
+#pragma omp barrier
+            for (int c = first; c < team; c += step)
+                for (std::size_t i = deferredStart_[c]; i < deferredStart_[c + 1]; ++i)
+                    stepBlock<true>(f, deferredBlocks_[i], p, true);
         }
         pending_ = true;
     }
@@ -590,6 +649,81 @@ private:
                         if (whole) m.whole = static_cast<std::uint8_t>(m.whole | 1u << j);
                     }
                 }
+        planFusedSteps();
+    }
+
+    /// The blocks the moves of block k touch: every lane of every whole-vector load and store and
+    /// every gathered slot, as the first and last block holding them (a slot q * stride + x
+    /// belongs to the block of node x).
+    std::pair<std::size_t, std::size_t> reach(std::size_t k) const
+    {
+        std::size_t lo = k, hi = k;
+        const auto touch = [&](std::int64_t slot) {
+            const std::size_t b = static_cast<std::size_t>(slot) % stride_ / block;
+            lo = std::min(lo, b);
+            hi = std::max(hi, b);
+        };
+        if (k >= fullBlocks_) { // the partial block: lane by lane
+            for (int q = 1; q < 19; ++q)
+                for (std::size_t l = 0; l < nodes_ - fullBlocks_ * block; ++l)
+                    touch(tailSlots_[static_cast<std::size_t>(q - 1) * block + l]);
+            return {lo, hi};
+        }
+        for (std::size_t i = 2 * 18 * k; i < 2 * 18 * (k + 1); ++i) {
+            const Move& m = moves_[i];
+            for (int j = 0; j < segments; ++j) {
+                touch(m.base[j]);
+                touch(std::int64_t{m.base[j]} + static_cast<std::int64_t>(lanes) - 1);
+            }
+            if (const Mask rest = restLanes(m))
+                for (std::size_t l = 0; l < lanes; ++l)
+                    if (rest >> l & 1u) touch(restSlots(i)[l]);
+        }
+        return {lo, hi};
+    }
+
+    /// Chooses fusedSteps()' lag: the reach (in blocks, either way) that 95 % of the blocks whose
+    /// moves do not reach across a quarter of the lattice stay within; in cell order about one
+    /// z-plane and one row. The others (mostly rows where
+    /// the periodic wrap along y or z sends links across the lattice) take their odd steps after
+    /// the sweep. A lag covering them all doubles the window, which then falls out of cache
+    /// (1.4x slower on the benchmark pack). Fuses only if every chunk is at least three lags
+    /// long (else lag_ = 0: two half-steps, each a sweep of its own).
+    void planFusedSteps()
+    {
+        lag_ = 0;
+        deferredBlocks_.clear();
+        const std::size_t blocks = (nodes_ + block - 1) / block;
+        if (!fuse_) return;
+        std::vector<std::pair<std::size_t, std::size_t>> r(blocks);
+        std::vector<std::size_t> spans;
+        for (std::size_t k = 0; k < blocks; ++k) {
+            r[k] = reach(k);
+            const std::size_t span = std::max(k - r[k].first, r[k].second - k);
+            if (4 * span < blocks) spans.push_back(span); // not across the lattice
+        }
+        if (spans.empty()) return;
+        const auto covered = static_cast<std::size_t>(0.95 * static_cast<double>(spans.size() - 1));
+        std::nth_element(spans.begin(), spans.begin() + static_cast<std::ptrdiff_t>(covered), spans.end());
+        const std::size_t lag = std::max<std::size_t>(1, spans[covered]);
+        for (int c = 0; c < team_; ++c)
+            if (chunkStart_[static_cast<std::size_t>(c) + 1] - chunkStart_[static_cast<std::size_t>(c)] < 3 * lag) return;
+        lag_ = lag;
+        deferred_.assign(blocks, 0);
+        deferredStart_.assign(static_cast<std::size_t>(team_) + 1, 0);
+        for (int c = 0; c < team_; ++c) {
+            const std::size_t s = chunkStart_[static_cast<std::size_t>(c)], e = chunkStart_[static_cast<std::size_t>(c) + 1];
+            for (std::size_t k = s; k < e; ++k) {
+                // In the sweep, block k's odd step runs after the even steps of blocks up to k + lag
+                // and, before the chunk, of the previous chunk's last lag blocks.
+                const bool inWindow = k + lag < e && r[k].first + lag >= s && r[k].second <= k + lag;
+                if (!inWindow) {
+                    deferred_[k] = 1;
+                    deferredBlocks_.push_back(k);
+                }
+            }
+            deferredStart_[static_cast<std::size_t>(c) + 1] = deferredBlocks_.size();
+        }
     }
 
     /// Reads block `begin`'s populations; W = block for a full block (constant trip count), whose
@@ -661,6 +795,11 @@ private:
     LinkTable central_;                 ///< CLI links
     LinkTable general_;                 ///< Bouzidi links and density planes
     bool pending_ = false;              ///< links to close at the next gather (none before the first step or after setState)
+    bool fuse_ = true;                  ///< take an even and an odd half-step in one sweep where the lattice allows
+    std::size_t lag_ = 0;               ///< fusedSteps(): odd step of block k after even step of k + lag_ (0: not fused)
+    std::vector<std::uint8_t> deferred_;        ///< per block: its odd step waits for the end of the sweep
+    std::vector<std::size_t> deferredBlocks_;   ///< those blocks, chunk by chunk
+    std::vector<std::size_t> deferredStart_;    ///< chunk c: deferredBlocks_[deferredStart_[c] .. deferredStart_[c + 1])
 };
 
 } // namespace
@@ -673,13 +812,13 @@ void checkStateSize(const std::vector<double>& state, std::size_t nodes)
 }
 
 template <class R>
-std::unique_ptr<Kernel> makeAaKernel(const SparseLattice& lattice, const CollisionParameters<double>& p)
+std::unique_ptr<Kernel> makeAaKernel(const SparseLattice& lattice, const CollisionParameters<double>& p, bool fuse)
 {
     if (lattice.nodeCount() == 0) throw InputError("lattice has no fluid node: every cell is solid.");
-    return std::make_unique<AaKernel<R>>(lattice, p);
+    return std::make_unique<AaKernel<R>>(lattice, p, fuse);
 }
 
-template std::unique_ptr<Kernel> makeAaKernel<float>(const SparseLattice&, const CollisionParameters<double>&);
-template std::unique_ptr<Kernel> makeAaKernel<double>(const SparseLattice&, const CollisionParameters<double>&);
+template std::unique_ptr<Kernel> makeAaKernel<float>(const SparseLattice&, const CollisionParameters<double>&, bool);
+template std::unique_ptr<Kernel> makeAaKernel<double>(const SparseLattice&, const CollisionParameters<double>&, bool);
 
 } // namespace packfoam::lbm

@@ -217,3 +217,37 @@ TEST(AaKernel, MatchesReferenceOnSeveralThreads)
     expectFastMatchesReference(g, p, 12);
     omp_set_num_threads(threads);
 }
+
+TEST(AaKernel, FusedSweepsGiveTheSameStateBitForBit)
+{
+    // An even and an odd half-step in one sweep (the default where the lattice is long enough)
+    // only reorders the blocks' half-steps: the state must equal that of two plain sweeps per
+    // step pair exactly, and the reference kernel's. The lattice is long in z so that it fuses
+    // on one thread (periodic in y and z: the wrap rows are deferred to the end of the sweep);
+    // the 2 x 2 x 4 one is too short for a lag (two sweeps).
+    for (const bool cuts : {false, true}) {
+        auto g = LatticeGeometry::empty({12, 16, 40}, {true, true, true});
+        addRandomSolids(g, 5, 0.25, cuts, 0.02, 0.98);
+        CollisionParameters<double> p;
+        p.omegaPlus = 1 / 0.9;
+        p.omegaMinus = trtOmegaMinus(0.9, 3.0 / 16);
+        p.force = {1e-5, -2e-5, 3e-5};
+        const SparseLattice lattice(g);
+        for (const bool single : {false, true}) {
+            auto fused = single ? makeAaKernel<float>(lattice, p) : makeAaKernel<double>(lattice, p);
+            auto plain = single ? makeAaKernel<float>(lattice, p, false) : makeAaKernel<double>(lattice, p, false);
+            fused->advance(14);
+            plain->advance(14);
+            EXPECT_EQ(fused->sweepsPerStepPair(), 1);
+            EXPECT_EQ(plain->sweepsPerStepPair(), 2);
+            EXPECT_EQ(fused->state(), plain->state()) << (single ? "float" : "double") << (cuts ? " CLI" : "");
+        }
+        expectFastMatchesReference(g, p, 14);
+    }
+    auto small = LatticeGeometry::empty({2, 2, 4}, {true, true, true});
+    CollisionParameters<double> p;
+    p.force = {0, 0, 1e-5};
+    auto k = makeAaKernel<double>(SparseLattice(small), p);
+    k->advance(2);
+    EXPECT_EQ(k->sweepsPerStepPair(), 2);
+}

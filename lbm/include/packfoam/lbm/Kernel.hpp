@@ -40,6 +40,9 @@ public:
     virtual std::size_t nodeCount() const = 0;
     /// Bytes of memory per fluid node (populations, neighbour slots and padding).
     virtual double bytesPerNode() const = 0;
+    /// Passes over the populations in memory per two time steps (2: one per step; 1: an even
+    /// and an odd half-step fused into one sweep). Set by the last advance().
+    virtual int sweepsPerStepPair() const { return 2; }
 };
 
 /// Throws InputError unless state holds 19 values for each of `nodes` nodes.
@@ -49,8 +52,10 @@ void checkStateSize(const std::vector<double>& state, std::size_t nodes);
 std::unique_ptr<Kernel> makeReferenceKernel(const LatticeGeometry& geometry, const CollisionParameters<double>& p);
 
 /// The fast kernel: fluid nodes only, AA pattern in place, structure of arrays with padded
-/// strides, OpenMP. `R` is float or double; populations are stored as f_i - w_i.
+/// strides, OpenMP. `R` is float or double; populations are stored as f_i - w_i. `fuse`: take
+/// each even and odd half-step in one sweep where the lattice is long enough (the same result;
+/// false only to compare the two).
 template <class R>
-std::unique_ptr<Kernel> makeAaKernel(const SparseLattice& lattice, const CollisionParameters<double>& p);
+std::unique_ptr<Kernel> makeAaKernel(const SparseLattice& lattice, const CollisionParameters<double>& p, bool fuse = true);
 
 } // namespace packfoam::lbm
