@@ -20,7 +20,7 @@
 namespace packfoam::lbm {
 /// The candidate kernel's factory (the project's makeAaKernel, renamed when it was compiled).
 template <class R>
-std::unique_ptr<Kernel> makeCandidateKernel(const SparseLattice& lattice, const CollisionParameters<double>& p);
+std::unique_ptr<Kernel> makeCandidateKernel(const SparseLattice& lattice, const CollisionParameters<double>& p, bool fuse);
 } // namespace packfoam::lbm
 
 using namespace packfoam;
@@ -66,7 +66,7 @@ int main(int argc, char** argv)
             const SparseLattice& l = b.walls(cli);
             auto project = single ? makeAaKernel<float>(l, b.parameters) : makeAaKernel<double>(l, b.parameters);
             auto candidate =
-                single ? makeCandidateKernel<float>(l, b.parameters) : makeCandidateKernel<double>(l, b.parameters);
+                single ? makeCandidateKernel<float>(l, b.parameters, true) : makeCandidateKernel<double>(l, b.parameters, true);
             project->advance(2); // first touch, thread start-up
             candidate->advance(2);
             double bestProject = 0, bestCandidate = 0;

@@ -1,6 +1,8 @@
 // The pore space both LBM benchmarks time the kernel on: a random pack of equal spheres in a
-// periodic unit cube (radius 6/128, solid fraction 0.30, about 700 spheres), voxelised at
-// `cells`^3, once with halfway walls and once with CLI walls at the exact sphere surfaces.
+// periodic unit cube (radius 6 cells, solid fraction 0.30; about 700 spheres at 128^3),
+// voxelised at `cells`^3, once with halfway walls and once with CLI walls at the exact sphere
+// surfaces. The sphere radius stays 6 cells at every size, so that smaller packs have the same
+// pore statistics and differ only in how much of the state fits in cache.
 #pragma once
 
 #include "packfoam/core/Voxeliser.hpp"
@@ -34,7 +36,7 @@ inline Packing randomPack(double r, double fraction, unsigned seed)
 
 struct LbmPack {
     explicit LbmPack(int cells)
-        : pack(randomPack(6.0 / 128, 0.30, 1)), grid(voxelise(pack, cells)),
+        : pack(randomPack(6.0 / cells, 0.30, 1)), grid(voxelise(pack, cells)),
           geometry(lbm::LatticeGeometry::fromVoxels(grid, {true, true, true})), cutGeometry(withCuts(geometry)),
           lattice(geometry), cutLattice(cutGeometry)
     {

@@ -333,7 +333,9 @@ private:
     }
 
     /// Closes the pending links of block k on its gathered populations (before collision).
-    /// The targets within a block are distinct and never a source, so the loops are SIMD.
+    /// The targets within a block are distinct and never a source, so the loops could be SIMD;
+    /// they are left scalar: the gathers and scatters within the block cost more on this AMD
+    /// core (double CLI x1.06-1.12 without them, float the same).
     void closeLinks(std::size_t k, R (&d)[19][block], bool pending) const
     {
         if (!pending) return;
@@ -343,7 +345,6 @@ private:
             const std::uint16_t *__restrict to = t.to.data(), *__restrict from = t.from.data();
             const R *__restrict kappa = t.b.data(), *__restrict saved = t.saved.data();
             const std::uint32_t end = t.blockStart[k + 1];
-#pragma omp simd
             for (std::uint32_t i = t.blockStart[k]; i < end; ++i) dd[to[i]] += kappa[i] * (dd[from[i]] - saved[i]);
         }
         const LinkTable& t = general_;
@@ -351,7 +352,6 @@ private:
         const R *__restrict a = t.a.data(), *__restrict b = t.b.data(), *__restrict b2 = t.b2.data(),
                 *__restrict c = t.c.data(), *__restrict saved = t.saved.data();
         const std::uint32_t end = t.blockStart[k + 1];
-#pragma omp simd
         for (std::uint32_t i = t.blockStart[k]; i < end; ++i)
             dd[to[i]] = a[i] * dd[to[i]] + b[i] * dd[from[i]] + b2[i] * saved[i] + c[i];
     }
@@ -364,7 +364,6 @@ private:
             const std::uint16_t* __restrict to = t->to.data();
             R* __restrict saved = t->saved.data();
             const std::uint32_t end = t->blockStart[k + 1];
-#pragma omp simd
             for (std::uint32_t i = t->blockStart[k]; i < end; ++i) saved[i] = dd[to[i]];
         }
     }
