@@ -1,6 +1,6 @@
 // Speed of the D3Q19 AA-pattern kernel (lbm/src/AaKernel.cpp) on a 128^3 random pack, float and
 // double, 1 and 2 threads, halfway walls and CLI interpolated walls (Ginzburg & d'Humieres 2003),
-// next to a STREAM triad (McCalpin 1995) measured in the same run.
+// each timing next to a STREAM triad (McCalpin 1995) measured just before it.
 // Prints a markdown table for docs/benchmarks.md ("## LBM"). Usage: LbmBench [cells] [steps]
 #include "LbmPack.hpp"
 
@@ -41,19 +41,19 @@ double streamTriad(int threads)
     return 3.0 * 8.0 * static_cast<double>(n) / best * 1e-9;
 }
 
-/// Fluid-node MLUPS, best and median of `reps` timings of `steps` steps.
-std::pair<double, double> kernelMlups(const std::unique_ptr<Kernel>& k, int steps, int reps)
+/// Fluid-node MLUPS of `steps` steps.
+double kernelMlups(Kernel& k, int steps)
 {
-    k->advance(2);
-    std::vector<double> m;
-    for (int rep = 0; rep < reps; ++rep) {
-        const auto t0 = Clock::now();
-        k->advance(steps);
-        const double s = std::chrono::duration<double>(Clock::now() - t0).count();
-        m.push_back(static_cast<double>(k->nodeCount()) * steps / s * 1e-6);
-    }
-    std::sort(m.begin(), m.end());
-    return {m.back(), m[m.size() / 2]};
+    const auto t0 = Clock::now();
+    k.advance(steps);
+    const double s = std::chrono::duration<double>(Clock::now() - t0).count();
+    return static_cast<double>(k.nodeCount()) * steps / s * 1e-6;
+}
+
+double median(std::vector<double> v)
+{
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
 }
 
 } // namespace
@@ -67,21 +67,31 @@ int main(int argc, char** argv)
                 b.geometry.porosity(), b.lattice.nodeCount());
     std::printf("%zu wall cuts (%.2f per fluid node)\n\n", b.cutGeometry.wallCuts.size(),
                 static_cast<double>(b.cutGeometry.wallCuts.size()) / static_cast<double>(b.lattice.nodeCount()));
-    std::printf("| threads | STREAM triad GB/s | precision | walls | MLUPS best | MLUPS median | bytes/node | "
-                "effective GB/s (19*2*value) | fraction of triad |\n|---|---|---|---|---|---|---|---|---|\n");
+    std::printf("| threads | precision | walls | MLUPS best | MLUPS median | bytes/node | STREAM triad GB/s median (range) | "
+                "fraction of triad median (range) |\n|---|---|---|---|---|---|---|---|\n");
+    constexpr int rounds = 7;
     for (int threads : {1, 2}) {
         omp_set_num_threads(threads);
-        const double triad = streamTriad(threads);
         for (int cli = 0; cli < 2; ++cli)
             for (int single = 0; single < 2; ++single) {
                 const SparseLattice& l = b.walls(cli);
                 auto k = single ? makeAaKernel<float>(l, b.parameters) : makeAaKernel<double>(l, b.parameters);
-                const auto [best, median] = kernelMlups(k, steps, 5);
+                k->advance(2); // first touch, thread start-up
+                // This host's bandwidth drifts within minutes: each round times a triad and then
+                // the kernel, and the fraction is that of the two adjacent timings.
                 const double bytes = single ? 4 : 8;
-                const double effective = best * 1e6 * 19 * 2 * bytes * 1e-9;
-                std::printf("| %d | %.1f | %s | %s | %.1f | %.1f | %.0f | %.1f | %.2f |\n", threads, triad,
-                            single ? "float" : "double", cli ? "CLI" : "halfway", best, median, k->bytesPerNode(),
-                            effective, effective / triad);
+                std::vector<double> mlups, triads, fractions;
+                for (int r = 0; r < rounds; ++r) {
+                    triads.push_back(streamTriad(threads));
+                    mlups.push_back(kernelMlups(*k, steps));
+                    fractions.push_back(mlups.back() * 1e6 * 19 * 2 * bytes * 1e-9 / triads.back());
+                }
+                const auto [tMin, tMax] = std::minmax_element(triads.begin(), triads.end());
+                const auto [fMin, fMax] = std::minmax_element(fractions.begin(), fractions.end());
+                std::printf("| %d | %s | %s | %.1f | %.1f | %.0f | %.1f (%.1f-%.1f) | %.2f (%.2f-%.2f) |\n", threads,
+                            single ? "float" : "double", cli ? "CLI" : "halfway", *std::max_element(mlups.begin(), mlups.end()),
+                            median(mlups), k->bytesPerNode(), median(triads), *tMin, *tMax, median(fractions), *fMin, *fMax);
+                std::fflush(stdout);
             }
     }
     return 0;

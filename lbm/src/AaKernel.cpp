@@ -305,6 +305,7 @@ private:
         }
         central_.finish();
         general_.finish();
+        hasLinks_ = !central_.to.empty() || !general_.to.empty();
         checkLinkSources();
     }
 
@@ -338,7 +339,7 @@ private:
     /// core (double CLI x1.06-1.12 without them, float the same).
     void closeLinks(std::size_t k, R (&d)[19][block], bool pending) const
     {
-        if (!pending) return;
+        if (!pending || !hasLinks_) return;
         R* __restrict dd = &d[0][0];
         {
             const LinkTable& t = central_;
@@ -359,6 +360,7 @@ private:
     /// Keeps f*_o(x) of every link of block k (after collision).
     void saveLinks(std::size_t k, const R (&d)[19][block])
     {
+        if (!hasLinks_) return;
         const R* __restrict dd = &d[0][0];
         for (LinkTable* t : {&central_, &general_}) {
             const std::uint16_t* __restrict to = t->to.data();
@@ -793,6 +795,7 @@ private:
     std::vector<std::int32_t> tailSlots_;  ///< AA targets of the partial block, [(q - 1) * block + lane]
     LinkTable central_;                 ///< CLI links
     LinkTable general_;                 ///< Bouzidi links and density planes
+    bool hasLinks_ = false;             ///< any link in either table (halfway lattices have none)
     bool pending_ = false;              ///< links to close at the next gather (none before the first step or after setState)
     bool fuse_ = true;                  ///< take an even and an odd half-step in one sweep where the lattice allows
     std::size_t lag_ = 0;               ///< fusedSteps(): odd step of block k after even step of k + lag_ (0: not fused)
