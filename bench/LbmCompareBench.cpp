@@ -72,7 +72,15 @@ int main(int argc, char** argv)
             double bestProject = 0, bestCandidate = 0;
             std::vector<double> ratio;
             for (int r = 0; r < rounds; ++r) {
-                const double a = mlups(*project, steps), c = mlups(*candidate, steps);
+                // Each goes first in every other round: the second of two runs was measured 1-5 % faster.
+                double a = 0, c = 0;
+                if (r % 2 == 0) {
+                    a = mlups(*project, steps);
+                    c = mlups(*candidate, steps);
+                } else {
+                    c = mlups(*candidate, steps);
+                    a = mlups(*project, steps);
+                }
                 bestProject = std::max(bestProject, a);
                 bestCandidate = std::max(bestCandidate, c);
                 ratio.push_back(c / a);

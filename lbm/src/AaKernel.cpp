@@ -241,6 +241,7 @@ private:
         std::uint8_t whole;          ///< bit j: piece j may be stored as a whole vector (see partition)
     };
     static constexpr Mask allLanes = static_cast<Mask>((std::uint32_t{1} << lanes) - 1);
+    static constexpr std::uint8_t restFlag = 0x80; ///< in Move::whole: the move has lanes no piece holds
 
     /// Every link closed by anything but halfway bounce-back, in node order, one closure rule:
     /// f_o(x) <- a f_o(x) + b f_q(x) + b2 f*_o(x) + c before x collides, where f_o(x) is the
@@ -556,7 +557,7 @@ private:
         using Z = Zmm<R>;
         auto v = Z::load(f + m.base[0]);
         for (int j = 1; j < segments; ++j) v = Z::blend(m.mask[j], v, Z::load(f + m.base[j]));
-        if (const Mask rest = restLanes(m)) v = Z::gather(v, rest, restSlots(i), f);
+        if (m.whole & restFlag) v = Z::gather(v, restLanes(m), restSlots(i), f);
         Z::store(out, v);
 #else
         for (int j = 0; j < segments; ++j)
@@ -590,7 +591,7 @@ private:
             else
                 Z::storeMasked(to, m.mask[j], v);
         }
-        if (const Mask rest = restLanes(m)) Z::scatter(f, rest, restSlots(i), v);
+        if (m.whole & restFlag) Z::scatter(f, restLanes(m), restSlots(i), v);
 #else
         for (int j = 0; j < segments; ++j)
             for (std::size_t l = 0; l < lanes; ++l)
@@ -639,7 +640,7 @@ private:
             for (std::size_t k = chunkStart_[static_cast<std::size_t>(c)]; k < std::min(fullBlocks_, chunkStart_[static_cast<std::size_t>(c) + 1]); ++k)
                 for (std::size_t i = 2 * 18 * k; i < 2 * 18 * (k + 1); ++i) {
                     Move& m = moves_[i];
-                    m.whole = 0;
+                    m.whole = restLanes(m) ? restFlag : 0;
                     for (int j = 0; j < segments; ++j) {
                         bool whole = true;
                         for (std::size_t l = 0; l < lanes && whole; ++l) {
