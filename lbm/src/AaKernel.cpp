@@ -157,7 +157,7 @@ public:
         }
     }
 
-    int sweepsPerStepPair() const override { return fuse_ && lag_ > 0 ? 1 : 2; }
+    int sweepsPerStepPair() const override { return lag_ > 0 ? 1 : 2; }
 
     FlowMoments moments() const override
     {
@@ -225,8 +225,8 @@ private:
     static constexpr std::size_t block = 2 * lanes;           ///< nodes per SIMD block (two lines of each stream)
     static constexpr int segments = sizeof(R) == 8 ? 3 : 4;   ///< contiguous pieces one Move holds
     /// fusedSteps() alternates even steps of this many blocks with odd steps of as many: block
-    /// by block, the two half-steps' code and streams evicted each other (1.3x slower than two
-    /// plain sweeps); 64 to 512 blocks were equally fast on the benchmark pack.
+    /// by block, the two half-steps' code and streams evicted each other (up to 1.25x slower than
+    /// two plain sweeps); 64 to 512 blocks were equally fast on the benchmark pack.
     static constexpr std::size_t fusedBatch = 128;
 
     /// How the odd half-step moves one population of one vector of `lanes` nodes: the lanes
@@ -453,7 +453,7 @@ private:
     /// the next chunk's first odd steps read; after a barrier each chunk sweeps the rest; after a
     /// second barrier each chunk takes the odd steps it deferred: its last lag_ blocks (they read
     /// the next chunk's first even steps) and the blocks whose moves reach outside the window
-    /// (the periodic wrap along z, the last partial block). Every half-step of every block runs
+    /// (where the periodic wrap sends links across the lattice). Every half-step of every block runs
     /// exactly as in halfStep(), in an order that respects what each reads: the same result, bit
     /// for bit.
     void fusedSteps()
