@@ -11,7 +11,10 @@ foreach(source ${bench_sources})
   elseif(name MATCHES "^Pore")
     set(module packfoam::pores packfoam::generator)
   endif()
-  target_link_libraries(${name} PRIVATE ${module} benchmark::benchmark packfoam_native)
+  target_link_libraries(${name} PRIVATE ${module} packfoam_native)
+  if(NOT name MATCHES "^Lbm") # the LBM benches are plain programs printing tables
+    target_link_libraries(${name} PRIVATE benchmark::benchmark)
+  endif()
 endforeach()
 
 # LbmCompareBench times a second copy of the AA kernel against the project's in one process
