@@ -483,8 +483,8 @@ private:
             }
 #pragma omp barrier
             for (int c = first; c < team; c += step)
-                for (std::size_t i = deferredStart_[c]; i < deferredStart_[c + 1]; ++i)
-                    stepBlock<true>(f, deferredBlocks_[i], p, true);
+                for (std::size_t k = chunkStart[c]; k < chunkStart[c + 1]; ++k)
+                    if (deferred_[k]) stepBlock<true>(f, k, p, true);
         }
         pending_ = true;
     }
@@ -689,12 +689,11 @@ private:
     /// z-plane and one row. The others (mostly rows where
     /// the periodic wrap along y or z sends links across the lattice) take their odd steps after
     /// the sweep. A lag covering them all doubles the window, which then falls out of cache
-    /// (1.4x slower on the benchmark pack). Fuses only if every chunk is at least three lags
+    /// (1.1-1.2x slower on the benchmark pack). Fuses only if every chunk is at least three lags
     /// long (else lag_ = 0: two half-steps, each a sweep of its own).
     void planFusedSteps()
     {
         lag_ = 0;
-        deferredBlocks_.clear();
         const std::size_t blocks = (nodes_ + block - 1) / block;
         if (!fuse_) return;
         std::vector<std::pair<std::size_t, std::size_t>> r(blocks);
@@ -712,19 +711,14 @@ private:
             if (chunkStart_[static_cast<std::size_t>(c) + 1] - chunkStart_[static_cast<std::size_t>(c)] < 3 * lag) return;
         lag_ = lag;
         deferred_.assign(blocks, 0);
-        deferredStart_.assign(static_cast<std::size_t>(team_) + 1, 0);
         for (int c = 0; c < team_; ++c) {
             const std::size_t s = chunkStart_[static_cast<std::size_t>(c)], e = chunkStart_[static_cast<std::size_t>(c) + 1];
             for (std::size_t k = s; k < e; ++k) {
                 // In the sweep, block k's odd step runs after the even steps of blocks up to k + lag
                 // and, before the chunk, of the previous chunk's last lag blocks.
                 const bool inWindow = k + lag < e && r[k].first + lag >= s && r[k].second <= k + lag;
-                if (!inWindow) {
-                    deferred_[k] = 1;
-                    deferredBlocks_.push_back(k);
-                }
+                deferred_[k] = inWindow ? 0 : 1;
             }
-            deferredStart_[static_cast<std::size_t>(c) + 1] = deferredBlocks_.size();
         }
     }
 
@@ -800,9 +794,7 @@ private:
     bool pending_ = false;              ///< links to close at the next gather (none before the first step or after setState)
     bool fuse_ = true;                  ///< take an even and an odd half-step in one sweep where the lattice allows
     std::size_t lag_ = 0;               ///< fusedSteps(): odd step of block k after even step of k + lag_ (0: not fused)
-    std::vector<std::uint8_t> deferred_;        ///< per block: its odd step waits for the end of the sweep
-    std::vector<std::size_t> deferredBlocks_;   ///< those blocks, chunk by chunk
-    std::vector<std::size_t> deferredStart_;    ///< chunk c: deferredBlocks_[deferredStart_[c] .. deferredStart_[c + 1])
+    std::vector<std::uint8_t> deferred_; ///< per block: its odd step waits for the end of the sweep
 };
 
 } // namespace
