@@ -102,6 +102,40 @@ TEST_P(CollisionTest, FloatAgreesWithDouble)
     for (int i = 0; i < 19; ++i) EXPECT_NEAR(f[i], d[i], 1e-9);
 }
 
+TEST_P(CollisionTest, LanesFormAgreesWithTheNodeForm)
+{
+    // collideTrtLanes (the fast kernel's rearranged arithmetic) against collideTrt, lane by lane,
+    // with a force along each axis and a skewed one, in double and float.
+    const Case c = GetParam();
+    for (const std::array<double, 3> force :
+         {std::array<double, 3>{1e-5, 0, 0}, {0, 1e-5, 0}, {0, 0, 1e-5}, {3e-6, -2e-6, 5e-6}}) {
+        double lanes[19][8];
+        float lanesF[19][8];
+        std::array<std::array<double, 19>, 8> nodes;
+        std::array<std::array<float, 19>, 8> nodesF;
+        for (int l = 0; l < 8; ++l) {
+            nodes[l] = randomState(10 + static_cast<unsigned>(l));
+            for (int i = 0; i < 19; ++i) {
+                lanes[i][l] = nodes[l][i];
+                nodesF[l][i] = lanesF[i][l] = static_cast<float>(nodes[l][i]);
+            }
+        }
+        const CollisionParameters<double> p{c.omegaPlus, c.omegaMinus, force};
+        const CollisionParameters<float> pf{float(c.omegaPlus), float(c.omegaMinus),
+                                            {float(force[0]), float(force[1]), float(force[2])}};
+        collideTrtLanes<double, 8>(lanes, p);
+        collideTrtLanes<float, 8>(lanesF, pf);
+        for (int l = 0; l < 8; ++l) {
+            collideTrt(nodes[l], p);
+            collideTrt(nodesF[l], pf);
+            for (int i = 0; i < 19; ++i) {
+                EXPECT_NEAR(lanes[i][l], nodes[l][i], 1e-17) << "lane " << l << ", population " << i;
+                EXPECT_NEAR(lanesF[i][l], nodesF[l][i], 1e-9) << "lane " << l << ", population " << i;
+            }
+        }
+    }
+}
+
 INSTANTIATE_TEST_SUITE_P(Operators, CollisionTest,
                          ::testing::Values(Case{"BGK_tau1", 1.0, 1.0}, Case{"BGK_tau0p6", 1 / 0.6, 1 / 0.6},
                                            Case{"TRT_tau0p7", 1 / 0.7, trtOmegaMinus(0.7, 3.0 / 16)},
