@@ -78,9 +78,10 @@ inline void collideTrt(std::array<R, 19>& d, const CollisionParameters<R>& p)
 ///   P = (1 - w+)/2 s + w+ w g - 3 s+ w u.F + cu (4.5 w+ w rho cu + 9 s+ w c_i.F),
 ///   Q = (1 - w-)/2 m + 3 w- w rho cu + 3 s- w c_i.F,
 /// g = rhoDev - 1.5 rho u^2, s+- = 1 - w+-/2: the same arithmetic as collideTrt with the
-/// constant parts folded (1.7x faster here than the statement-by-statement form).
+/// constant parts folded (1.7x faster here than the statement-by-statement form). Always inlined:
+/// GCC otherwise calls it out of line from the fast kernel (2-7 % slower).
 template <class R, int W>
-inline void collideTrtLanes(R (&d)[19][W], const CollisionParameters<R>& p)
+[[gnu::always_inline]] inline void collideTrtLanes(R (&d)[19][W], const CollisionParameters<R>& p)
 {
     static_assert(D3Q19::c[1] == std::array<int, 3>{1, 0, 0} && D3Q19::c[3] == std::array<int, 3>{0, 1, 0} &&
                       D3Q19::c[5] == std::array<int, 3>{0, 0, 1} && D3Q19::c[7] == std::array<int, 3>{1, 1, 0} &&
