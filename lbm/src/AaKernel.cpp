@@ -148,12 +148,22 @@ public:
         if (team != team_) partition(team);
         steps += steps % 2;
         for (long s = 0; s < steps; s += 2) {
-            if (lag_ > 0) {
-                fusedSteps();
-            } else {
-                halfStep<false>();
-                halfStep<true>();
-            }
+            if (hasLinks_)
+                stepPair<false>();
+            else
+                stepPair<true>();
+        }
+    }
+
+    /// An even and an odd half-step: in one sweep where the lattice allows (lag_ > 0), else two.
+    template <bool Plain>
+    void stepPair()
+    {
+        if (lag_ > 0) {
+            fusedSteps<Plain>();
+        } else {
+            halfStep<false, Plain>();
+            halfStep<true, Plain>();
         }
     }
 
@@ -406,14 +416,24 @@ private:
     /// slot opposite(q) of x (contiguous). Odd: gather f_q from the slot that opposite(q) of x
     /// writes to (the neighbour x - c_q's even-step output, or x's own bounced value), collide,
     /// scatter f*_q to the slot of q, both through the block's moves; each node reads and writes
-    /// the same 19 locations, so nodes never race. A SIMD loop over the block's nodes, the
-    /// block's links closed before (if `pending`) and kept after collision. No software
-    /// prefetch: with the odd step's accesses contiguous, the hardware prefetchers do better
-    /// alone (+5-10 % here).
-    template <bool Odd>
+    /// the same 19 locations, so nodes never race. No software prefetch: with the odd step's
+    /// accesses contiguous, the hardware prefetchers do better alone (+5-10 % here).
+    /// Plain (a lattice without links, AVX-512): each vector of the block is read into registers,
+    /// collided there and written out (x1.10-1.16 against going through the block array).
+    /// Otherwise a SIMD loop over the block array, the block's links closed before (if
+    /// `pending`) and kept after collision.
+    template <bool Odd, bool Plain>
     void stepBlock(R* __restrict f, std::size_t k, const CollisionParameters<R>& p, bool pending)
     {
         const std::size_t begin = k * block, width = std::min(nodes_ - begin, block);
+#if defined(__AVX512F__)
+        if constexpr (Plain) {
+            if (width == block) {
+                stepVectors<Odd>(f, k, p);
+                return;
+            }
+        }
+#endif
         R d[19][block];
         if (width == block) {
             gather<Odd, block>(f, begin, d, block, k * 2 * 18);
@@ -431,8 +451,40 @@ private:
             scatter<Odd, 0>(f, begin, d, width);
     }
 
-    /// One half-step over all blocks, each thread its own chunk in order (see partition).
+#if defined(__AVX512F__)
+    /// stepBlock of a full block of a lattice without links, one vector at a time in registers.
     template <bool Odd>
+    void stepVectors(R* __restrict f, std::size_t k, const CollisionParameters<R>& p) const
+    {
+        using Z = Zmm<R>;
+        const Move* __restrict moves = moves_.data();
+        const std::size_t fs = stride_;
+        for (std::size_t v = 0; v < 2; ++v) {
+            const std::size_t at = k * block + v * lanes, first = (2 * k + v) * 18;
+            typename Z::V d[19];
+            d[0] = Z::load(f + at);
+            #pragma GCC unroll 19
+            for (int q = 1; q < 19; ++q) {
+                if constexpr (Odd)
+                    d[q] = loadVector(f, moves, first + static_cast<std::size_t>(D3Q19::opposite(q) - 1));
+                else
+                    d[q] = Z::load(f + q * fs + at);
+            }
+            collideTrtPairs<R>(d, p);
+            Z::store(f + at, d[0]);
+            #pragma GCC unroll 19
+            for (int q = 1; q < 19; ++q) {
+                if constexpr (Odd)
+                    storeVector(f, moves, first + static_cast<std::size_t>(q - 1), d[q]);
+                else
+                    Z::store(f + D3Q19::opposite(q) * fs + at, d[q]);
+            }
+        }
+    }
+#endif
+
+    /// One half-step over all blocks, each thread its own chunk in order (see partition).
+    template <bool Odd, bool Plain>
     void halfStep()
     {
         R* __restrict f = f_.data();
@@ -442,7 +494,7 @@ private:
         const bool pending = pending_;
 #pragma omp parallel if (team > 1) num_threads(team)
         for (int chunk = omp_get_thread_num(); chunk < team; chunk += omp_get_num_threads())
-            for (std::size_t k = chunkStart[chunk]; k < chunkStart[chunk + 1]; ++k) stepBlock<Odd>(f, k, p, pending);
+            for (std::size_t k = chunkStart[chunk]; k < chunkStart[chunk + 1]; ++k) stepBlock<Odd, Plain>(f, k, p, pending);
         pending_ = true;
     }
 
@@ -457,6 +509,7 @@ private:
     /// (where the periodic wrap sends links across the lattice). Every half-step of every block runs
     /// exactly as in halfStep(), in an order that respects what each reads: the same result, bit
     /// for bit.
+    template <bool Plain>
     void fusedSteps()
     {
         R* __restrict f = f_.data();
@@ -470,22 +523,22 @@ private:
             const int first = omp_get_thread_num(), step = omp_get_num_threads();
             for (int c = first; c < team; c += step)
                 for (std::size_t k = chunkStart[c + 1] - lag; k < chunkStart[c + 1]; ++k)
-                    stepBlock<false>(f, k, p, pending);
+                    stepBlock<false, Plain>(f, k, p, pending);
 #pragma omp barrier
             for (int c = first; c < team; c += step) {
                 const std::size_t s = chunkStart[c], evenEnd = chunkStart[c + 1] - lag;
                 const std::size_t e = chunkStart[c + 1];
                 for (std::size_t q0 = s; q0 < e; q0 += fusedBatch) {
                     const std::size_t q1 = std::min(e, q0 + fusedBatch);
-                    for (std::size_t q = q0; q < std::min(q1, evenEnd); ++q) stepBlock<false>(f, q, p, pending);
+                    for (std::size_t q = q0; q < std::min(q1, evenEnd); ++q) stepBlock<false, Plain>(f, q, p, pending);
                     for (std::size_t q = std::max(q0, s + lag); q < q1; ++q)
-                        if (!deferred_[q - lag]) stepBlock<true>(f, q - lag, p, true);
+                        if (!deferred_[q - lag]) stepBlock<true, Plain>(f, q - lag, p, true);
                 }
             }
 #pragma omp barrier
             for (int c = first; c < team; c += step)
                 for (std::size_t k = chunkStart[c]; k < chunkStart[c + 1]; ++k)
-                    if (deferred_[k]) stepBlock<true>(f, k, p, true);
+                    if (deferred_[k]) stepBlock<true, Plain>(f, k, p, true);
         }
         pending_ = true;
     }
@@ -547,43 +600,31 @@ private:
         return static_cast<Mask>(allLanes & ~covered);
     }
 
-    /// out[l] = f[t_l] for the `lanes` nodes of one vector, t from its Move (and slot list).
-    /// With AVX-512 each piece is one unaligned whole-vector load blended in (masked loads and
-    /// stores with lanes switched off are several times slower than whole ones on this hardware);
-    /// the lanes outside a piece lie in the same buffer (t - l >= stride, t + lanes <= 19 stride).
-    void loadVector(const R* __restrict f, const Move* __restrict moves, std::size_t i, R* __restrict out) const
-    {
-        const Move& m = moves[i];
 #if defined(__AVX512F__)
+    /// f[t_l] for the `lanes` nodes of one vector, t from its Move (and slot list): each piece is
+    /// one unaligned whole-vector load blended in (masked loads and stores with lanes switched
+    /// off are several times slower than whole ones on this hardware); the lanes outside a piece
+    /// lie in the same buffer (t - l >= stride, t + lanes <= 19 stride).
+    typename Zmm<R>::V loadVector(const R* __restrict f, const Move* __restrict moves, std::size_t i) const
+    {
         using Z = Zmm<R>;
+        const Move& m = moves[i];
         auto v = Z::load(f + m.base[0]);
         for (int j = 1; j < segments; ++j) v = Z::blend(m.mask[j], v, Z::load(f + m.base[j]));
         if (m.whole & restFlag) v = Z::gather(v, restLanes(m), restSlots(i), f);
-        Z::store(out, v);
-#else
-        for (int j = 0; j < segments; ++j)
-            for (std::size_t l = 0; l < lanes; ++l)
-                if (m.mask[j] >> l & 1u) out[l] = f[static_cast<std::ptrdiff_t>(m.base[j]) + static_cast<std::ptrdiff_t>(l)];
-        if (const Mask rest = restLanes(m)) {
-            const std::int32_t* slot = restSlots(i);
-            for (std::size_t l = 0; l < lanes; ++l)
-                if (rest >> l & 1u) out[l] = f[slot[l]];
-        }
-#endif
+        return v;
     }
 
-    /// f[t_l] = in[l]: the inverse of loadVector. A piece marked `whole` is written as a whole
+    /// f[t_l] = v[l]: the inverse of loadVector. A piece marked `whole` is written as a whole
     /// vector: read, blended, written back, which rewrites its other lanes with what they hold;
     /// partition() marks only pieces whose other lanes no other thread writes in the same half-step.
     /// A move whose pieces are all whole (99 % of them) takes no branch: every piece, used or not,
     /// is read, blended and written (x1.07-1.17 against branching on the number of pieces, which
     /// the pore space makes unpredictable: 60 % of double moves have one piece, 28 % two, 11 % three).
-    void storeVector(R* __restrict f, const Move* __restrict moves, std::size_t i, const R* __restrict in) const
+    void storeVector(R* __restrict f, const Move* __restrict moves, std::size_t i, typename Zmm<R>::V v) const
     {
-        const Move& m = moves[i];
-#if defined(__AVX512F__)
         using Z = Zmm<R>;
-        const auto v = Z::load(in);
+        const Move& m = moves[i];
         if ((m.whole & allPieces) == allPieces) {
             for (int j = 0; j < segments; ++j) {
                 R* to = f + m.base[j];
@@ -604,7 +645,34 @@ private:
                 Z::storeMasked(to, m.mask[j], v);
         }
         if (m.whole & restFlag) Z::scatter(f, restLanes(m), restSlots(i), v);
+    }
+#endif
+
+    /// out[l] = f[t_l]: loadVector into the block array (lane by lane without AVX-512).
+    void loadVector(const R* __restrict f, const Move* __restrict moves, std::size_t i, R* __restrict out) const
+    {
+#if defined(__AVX512F__)
+        Zmm<R>::store(out, loadVector(f, moves, i));
 #else
+        const Move& m = moves[i];
+        for (int j = 0; j < segments; ++j)
+            for (std::size_t l = 0; l < lanes; ++l)
+                if (m.mask[j] >> l & 1u) out[l] = f[static_cast<std::ptrdiff_t>(m.base[j]) + static_cast<std::ptrdiff_t>(l)];
+        if (const Mask rest = restLanes(m)) {
+            const std::int32_t* slot = restSlots(i);
+            for (std::size_t l = 0; l < lanes; ++l)
+                if (rest >> l & 1u) out[l] = f[slot[l]];
+        }
+#endif
+    }
+
+    /// f[t_l] = in[l]: storeVector from the block array (lane by lane without AVX-512).
+    void storeVector(R* __restrict f, const Move* __restrict moves, std::size_t i, const R* __restrict in) const
+    {
+#if defined(__AVX512F__)
+        storeVector(f, moves, i, Zmm<R>::load(in));
+#else
+        const Move& m = moves[i];
         for (int j = 0; j < segments; ++j)
             for (std::size_t l = 0; l < lanes; ++l)
                 if (m.mask[j] >> l & 1u) f[static_cast<std::ptrdiff_t>(m.base[j]) + static_cast<std::ptrdiff_t>(l)] = in[l];

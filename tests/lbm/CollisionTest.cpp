@@ -1,5 +1,6 @@
 // Tests of lbm/include/packfoam/lbm/Collision.hpp: conservation of mass and momentum, the
-// equilibrium as fixed point, Guo forcing adding exactly F to the momentum, TRT's odd rate.
+// equilibrium as fixed point, Guo forcing adding exactly F to the momentum, TRT's odd rate,
+// and the fast kernel's rearranged forms against the plain one.
 #include "packfoam/lbm/Collision.hpp"
 
 #include <gtest/gtest.h>
@@ -133,6 +134,25 @@ TEST_P(CollisionTest, LanesFormAgreesWithTheNodeForm)
                 EXPECT_NEAR(lanesF[i][l], nodesF[l][i], 1e-9) << "lane " << l << ", population " << i;
             }
         }
+    }
+}
+
+TEST_P(CollisionTest, VectorFormAgreesWithTheNodeForm)
+{
+    // collideTrtPairs on a GCC vector of 8 nodes (the form the fast kernel keeps in registers).
+    typedef double V8 __attribute__((vector_size(64)));
+    const Case c = GetParam();
+    const CollisionParameters<double> p{c.omegaPlus, c.omegaMinus, {2e-6, -1e-6, 4e-6}};
+    V8 v[19];
+    std::array<std::array<double, 19>, 8> nodes;
+    for (int l = 0; l < 8; ++l) {
+        nodes[l] = randomState(30 + static_cast<unsigned>(l));
+        for (int i = 0; i < 19; ++i) v[i][l] = nodes[l][i];
+    }
+    collideTrtPairs<double>(v, p);
+    for (int l = 0; l < 8; ++l) {
+        collideTrt(nodes[l], p);
+        for (int i = 0; i < 19; ++i) EXPECT_NEAR(v[i][l], nodes[l][i], 1e-17) << "lane " << l << ", population " << i;
     }
 }
 

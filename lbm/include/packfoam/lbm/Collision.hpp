@@ -6,6 +6,7 @@
 #include "packfoam/lbm/D3Q19.hpp"
 
 #include <array>
+#include <cstring>
 
 namespace packfoam::lbm {
 
@@ -71,66 +72,75 @@ inline void collideTrt(std::array<R, 19>& d, const CollisionParameters<R>& p)
     }
 }
 
-/// The same TRT collision on W nodes at once, d[i][lane], rearranged for fewer operations (the
-/// fast kernel's inner loop; must agree with collideTrt to round-off, tested). With the pair
-/// sums s = d_i + d_i+1 and differences m = d_i - d_i+1 of each opposite pair (i odd, weight
-/// w, cu = c_i.u), the two updated populations are P + Q and P - Q:
+/// The same TRT collision on several nodes at once, rearranged for fewer operations (the fast
+/// kernel's inner loop; agrees with collideTrt to round-off, tested). V is R or a GCC vector of
+/// R (one node per lane); d[i] = f_i - w_i. With the pair sums s = d_i + d_i+1 and differences
+/// m = d_i - d_i+1 of each opposite pair (i odd, weight w, cu = c_i.u), the two updated
+/// populations are P + Q and P - Q:
 ///   P = (1 - w+)/2 s + w+ w g - 3 s+ w u.F + cu (4.5 w+ w rho cu + 9 s+ w c_i.F),
 ///   Q = (1 - w-)/2 m + 3 w- w rho cu + 3 s- w c_i.F,
-/// g = rhoDev - 1.5 rho u^2, s+- = 1 - w+-/2: the same arithmetic as collideTrt with the
-/// constant parts folded (1.7x faster here than the statement-by-statement form). Always inlined:
-/// GCC otherwise calls it out of line from the fast kernel (2-7 % slower).
-template <class R, int W>
-[[gnu::always_inline]] inline void collideTrtLanes(R (&d)[19][W], const CollisionParameters<R>& p)
+/// g = rhoDev - 1.5 rho u^2, s+- = 1 - w+-/2: the arithmetic of collideTrt with its constant
+/// parts folded (1.7x faster here than the statement-by-statement form). Always inlined, so that
+/// a caller holding d in registers keeps it there.
+template <class R, class V>
+[[gnu::always_inline]] inline void collideTrtPairs(V (&d)[19], const CollisionParameters<R>& p)
 {
     static_assert(D3Q19::c[1] == std::array<int, 3>{1, 0, 0} && D3Q19::c[3] == std::array<int, 3>{0, 1, 0} &&
                       D3Q19::c[5] == std::array<int, 3>{0, 0, 1} && D3Q19::c[7] == std::array<int, 3>{1, 1, 0} &&
                       D3Q19::c[9] == std::array<int, 3>{1, -1, 0} && D3Q19::c[11] == std::array<int, 3>{1, 0, 1} &&
                       D3Q19::c[13] == std::array<int, 3>{1, 0, -1} && D3Q19::c[15] == std::array<int, 3>{0, 1, 1} &&
                       D3Q19::c[17] == std::array<int, 3>{0, 1, -1},
-                  "collideTrtLanes spells out the moments and c_i.u for this order of the D3Q19 table");
+                  "collideTrtPairs spells out the moments and c_i.u for this order of the D3Q19 table");
     const R wp = p.omegaPlus, wm = p.omegaMinus;
     const R sp = R(1) - R(0.5) * wp, sm = R(1) - R(0.5) * wm;
     const R keepP = R(0.5) * (R(1) - wp), keepM = R(0.5) * (R(1) - wm);
     const R fx = p.force[0], fy = p.force[1], fz = p.force[2];
     const R w0 = R(D3Q19::w[0]), wa = R(D3Q19::w[1]), wd = R(D3Q19::w[7]); // rest, axis, diagonal
-    R forceP[9], forceQ[9]; // per pair k (i = 2k + 1): the force's even and odd shares
+    V s[9], m[9];
+    #pragma GCC unroll 9
+    for (int k = 0; k < 9; ++k) {
+        s[k] = d[2 * k + 1] + d[2 * k + 2];
+        m[k] = d[2 * k + 1] - d[2 * k + 2];
+    }
+    const V rhoDev = ((d[0] + s[0]) + (s[1] + s[2])) + ((s[3] + s[4]) + (s[5] + s[6])) + (s[7] + s[8]);
+    const V jx = (m[0] + (m[3] + m[4])) + (m[5] + m[6]);
+    const V jy = (m[1] + (m[3] - m[4])) + (m[7] + m[8]);
+    const V jz = (m[2] + (m[5] - m[6])) + (m[7] - m[8]);
+    const V rho = R(1) + rhoDev;
+    const V inv = R(1) / rho;
+    const V ux = (jx + R(0.5) * fx) * inv, uy = (jy + R(0.5) * fy) * inv, uz = (jz + R(0.5) * fz) * inv;
+    const V usq = ux * ux + uy * uy + uz * uz;
+    const V uF = ux * fx + uy * fy + uz * fz;
+    const V g = rhoDev - R(1.5) * rho * usq;
+    const V evenAxis = (wp * wa) * g - (R(3) * sp * wa) * uF, evenDiagonal = (wp * wd) * g - (R(3) * sp * wd) * uF;
+    d[0] = (R(1) - wp) * d[0] + ((wp * w0) * g - (R(3) * sp * w0) * uF);
+    const V cu[9] = {ux, uy, uz, ux + uy, ux - uy, ux + uz, ux - uz, uy + uz, uy - uz};
+    #pragma GCC unroll 9
     for (int k = 0; k < 9; ++k) {
         const int i = 2 * k + 1;
+        const R w = k < 3 ? wa : wd;
         const R cF = R(D3Q19::c[i][0]) * fx + R(D3Q19::c[i][1]) * fy + R(D3Q19::c[i][2]) * fz;
-        forceP[k] = R(9) * sp * R(D3Q19::w[i]) * cF;
-        forceQ[k] = R(3) * sm * R(D3Q19::w[i]) * cF;
+        const V rcu = rho * cu[k];
+        const V P = keepP * s[k] + ((R(4.5) * wp * w) * rcu + R(9) * sp * w * cF) * cu[k] +
+                    (k < 3 ? evenAxis : evenDiagonal);
+        const V Q = keepM * m[k] + (R(3) * wm * w) * rcu + R(3) * sm * w * cF;
+        d[i] = P + Q;
+        d[i + 1] = P - Q;
     }
+}
+
+/// collideTrtPairs on W nodes stored as d[i][lane]: a SIMD loop over the lanes, one node each.
+template <class R, int W>
+[[gnu::always_inline]] inline void collideTrtLanes(R (&d)[19][W], const CollisionParameters<R>& p)
+{
 #pragma omp simd
     for (int l = 0; l < W; ++l) {
-        R s[9], m[9];
-        #pragma GCC unroll 9
-        for (int k = 0; k < 9; ++k) {
-            s[k] = d[2 * k + 1][l] + d[2 * k + 2][l];
-            m[k] = d[2 * k + 1][l] - d[2 * k + 2][l];
-        }
-        const R rhoDev = ((d[0][l] + s[0]) + (s[1] + s[2])) + ((s[3] + s[4]) + (s[5] + s[6])) + (s[7] + s[8]);
-        const R jx = (m[0] + (m[3] + m[4])) + (m[5] + m[6]);
-        const R jy = (m[1] + (m[3] - m[4])) + (m[7] + m[8]);
-        const R jz = (m[2] + (m[5] - m[6])) + (m[7] - m[8]);
-        const R rho = R(1) + rhoDev;
-        const R inv = R(1) / rho;
-        const R ux = (jx + R(0.5) * fx) * inv, uy = (jy + R(0.5) * fy) * inv, uz = (jz + R(0.5) * fz) * inv;
-        const R usq = ux * ux + uy * uy + uz * uz;
-        const R uF = ux * fx + uy * fy + uz * fz;
-        const R g = rhoDev - R(1.5) * rho * usq;
-        const R evenAxis = wp * wa * g - R(3) * sp * wa * uF, evenDiagonal = wp * wd * g - R(3) * sp * wd * uF;
-        d[0][l] = (R(1) - wp) * d[0][l] + (wp * w0 * g - R(3) * sp * w0 * uF);
-        const R cu[9] = {ux, uy, uz, ux + uy, ux - uy, ux + uz, ux - uz, uy + uz, uy - uz};
-        #pragma GCC unroll 9
-        for (int k = 0; k < 9; ++k) {
-            const R w = k < 3 ? wa : wd;
-            const R rcu = rho * cu[k];
-            const R P = keepP * s[k] + ((R(4.5) * wp * w) * rcu + forceP[k]) * cu[k] + (k < 3 ? evenAxis : evenDiagonal);
-            const R Q = keepM * m[k] + (R(3) * wm * w) * rcu + forceQ[k];
-            d[2 * k + 1][l] = P + Q;
-            d[2 * k + 2][l] = P - Q;
-        }
+        R x[19];
+        #pragma GCC unroll 19
+        for (int i = 0; i < 19; ++i) x[i] = d[i][l];
+        collideTrtPairs<R>(x, p);
+        #pragma GCC unroll 19
+        for (int i = 0; i < 19; ++i) d[i][l] = x[i];
     }
 }
 
