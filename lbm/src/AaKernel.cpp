@@ -419,7 +419,7 @@ private:
     /// the same 19 locations, so nodes never race. No software prefetch: with the odd step's
     /// accesses contiguous, the hardware prefetchers do better alone (+5-10 % here).
     /// Plain (a lattice without links, AVX-512): each vector of the block is read into registers,
-    /// collided there and written out (x1.10-1.16 against going through the block array).
+    /// collided there and written out (x1.01-1.16 against going through the block array).
     /// Otherwise a SIMD loop over the block array, the block's links closed before (if
     /// `pending`) and kept after collision.
     template <bool Odd, bool Plain>
@@ -602,9 +602,9 @@ private:
 
 #if defined(__AVX512F__)
     /// f[t_l] for the `lanes` nodes of one vector, t from its Move (and slot list): each piece is
-    /// one unaligned whole-vector load blended in (masked loads and stores with lanes switched
-    /// off are several times slower than whole ones on this hardware); the lanes outside a piece
-    /// lie in the same buffer (t - l >= stride, t + lanes <= 19 stride).
+    /// one unaligned whole-vector load blended in (GCC makes it a merge-masked load; a plain load
+    /// and a register blend time the same, x0.99-1.02); the lanes outside a piece lie in the same
+    /// buffer (t - l >= stride, t + lanes <= 19 stride), so reading them is safe.
     typename Zmm<R>::V loadVector(const R* __restrict f, const Move* __restrict moves, std::size_t i) const
     {
         using Z = Zmm<R>;
@@ -619,7 +619,7 @@ private:
     /// vector: read, blended, written back, which rewrites its other lanes with what they hold;
     /// partition() marks only pieces whose other lanes no other thread writes in the same half-step.
     /// A move whose pieces are all whole (99 % of them) takes no branch: every piece, used or not,
-    /// is read, blended and written (x1.07-1.17 against branching on the number of pieces, which
+    /// is read, blended and written (x1.07-1.18 against branching on the number of pieces, which
     /// the pore space makes unpredictable: 60 % of double moves have one piece, 28 % two, 11 % three).
     void storeVector(R* __restrict f, const Move* __restrict moves, std::size_t i, typename Zmm<R>::V v) const
     {
@@ -631,10 +631,6 @@ private:
                 Z::store(to, Z::blend(m.mask[j], Z::load(to), v));
             }
             if (m.whole & restFlag) Z::scatter(f, restLanes(m), restSlots(i), v);
-            return;
-        }
-        if (m.mask[0] == allLanes) {
-            Z::store(f + m.base[0], v);
             return;
         }
         for (int j = 0; j < segments; ++j) {

@@ -139,20 +139,35 @@ TEST_P(CollisionTest, LanesFormAgreesWithTheNodeForm)
 
 TEST_P(CollisionTest, VectorFormAgreesWithTheNodeForm)
 {
-    // collideTrtPairs on a GCC vector of 8 nodes (the form the fast kernel keeps in registers).
+    // collideTrtPairs on GCC vectors of 64 bytes (the form the fast kernel keeps in registers):
+    // 8 nodes in double, 16 in float.
     typedef double V8 __attribute__((vector_size(64)));
+    typedef float V16 __attribute__((vector_size(64)));
     const Case c = GetParam();
     const CollisionParameters<double> p{c.omegaPlus, c.omegaMinus, {2e-6, -1e-6, 4e-6}};
+    const CollisionParameters<float> pf{float(c.omegaPlus), float(c.omegaMinus), {2e-6f, -1e-6f, 4e-6f}};
     V8 v[19];
-    std::array<std::array<double, 19>, 8> nodes;
-    for (int l = 0; l < 8; ++l) {
+    V16 vf[19];
+    std::array<std::array<double, 19>, 16> nodes;
+    std::array<std::array<float, 19>, 16> nodesF;
+    for (int l = 0; l < 16; ++l) {
         nodes[l] = randomState(30 + static_cast<unsigned>(l));
-        for (int i = 0; i < 19; ++i) v[i][l] = nodes[l][i];
+        for (int i = 0; i < 19; ++i) {
+            if (l < 8) v[i][l] = nodes[l][i];
+            nodesF[l][i] = vf[i][l] = static_cast<float>(nodes[l][i]);
+        }
     }
     collideTrtPairs<double>(v, p);
-    for (int l = 0; l < 8; ++l) {
+    collideTrtPairs<float>(vf, pf);
+    for (int l = 0; l < 16; ++l) {
         collideTrt(nodes[l], p);
-        for (int i = 0; i < 19; ++i) EXPECT_NEAR(v[i][l], nodes[l][i], 1e-17) << "lane " << l << ", population " << i;
+        collideTrt(nodesF[l], pf);
+        for (int i = 0; i < 19; ++i) {
+            if (l < 8) {
+                EXPECT_NEAR(v[i][l], nodes[l][i], 1e-17) << "lane " << l << ", population " << i;
+            }
+            EXPECT_NEAR(vf[i][l], nodesF[l][i], 1e-9) << "float lane " << l << ", population " << i;
+        }
     }
 }
 

@@ -205,17 +205,20 @@ TEST(AaKernel, MatchesReferenceOnSeveralThreads)
     // Enough fluid nodes for the kernel to split the lattice into one chunk per thread; three
     // threads (more than this machine's cores is fine) give chunk borders inside z-planes, where
     // the odd half-step stores the pieces whose other lanes another chunk owns lane by lane.
-    auto g = LatticeGeometry::empty({44, 40, 48}, {true, true, false});
-    addRandomSolids(g, 11, 0.2, true, 0.02, 0.98);
-    CollisionParameters<double> p;
-    p.omegaPlus = 1 / 0.8;
-    p.omegaMinus = trtOmegaMinus(0.8, 3.0 / 16);
-    p.force = {1e-5, 2e-5, 3e-5};
-    ASSERT_GT(SparseLattice(g).nodeCount(), 65536u);
-    const int threads = omp_get_max_threads();
-    omp_set_num_threads(3);
-    expectFastMatchesReference(g, p, 12);
-    omp_set_num_threads(threads);
+    // With CLI walls (the block-array path) and halfway walls (vectors in registers).
+    for (const bool cuts : {true, false}) {
+        auto g = LatticeGeometry::empty({44, 40, 48}, {true, true, false});
+        addRandomSolids(g, 11, 0.2, cuts, 0.02, 0.98);
+        CollisionParameters<double> p;
+        p.omegaPlus = 1 / 0.8;
+        p.omegaMinus = trtOmegaMinus(0.8, 3.0 / 16);
+        p.force = {1e-5, 2e-5, 3e-5};
+        ASSERT_GT(SparseLattice(g).nodeCount(), 65536u);
+        const int threads = omp_get_max_threads();
+        omp_set_num_threads(3);
+        expectFastMatchesReference(g, p, 12);
+        omp_set_num_threads(threads);
+    }
 }
 
 TEST(AaKernel, FusedSweepsGiveTheSameStateBitForBit)

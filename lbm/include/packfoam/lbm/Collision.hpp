@@ -6,7 +6,6 @@
 #include "packfoam/lbm/D3Q19.hpp"
 
 #include <array>
-#include <cstring>
 
 namespace packfoam::lbm {
 
@@ -80,7 +79,7 @@ inline void collideTrt(std::array<R, 19>& d, const CollisionParameters<R>& p)
 ///   P = (1 - w+)/2 s + w+ w g - 3 s+ w u.F + cu (4.5 w+ w rho cu + 9 s+ w c_i.F),
 ///   Q = (1 - w-)/2 m + 3 w- w rho cu + 3 s- w c_i.F,
 /// g = rhoDev - 1.5 rho u^2, s+- = 1 - w+-/2: the arithmetic of collideTrt with its constant
-/// parts folded (1.7x faster here than the statement-by-statement form). Always inlined, so that
+/// parts folded (1.6x faster in double, 1.9x in float than the statement-by-statement form). Always inlined, so that
 /// a caller holding d in registers keeps it there.
 template <class R, class V>
 [[gnu::always_inline]] inline void collideTrtPairs(V (&d)[19], const CollisionParameters<R>& p)
@@ -91,6 +90,10 @@ template <class R, class V>
                       D3Q19::c[13] == std::array<int, 3>{1, 0, -1} && D3Q19::c[15] == std::array<int, 3>{0, 1, 1} &&
                       D3Q19::c[17] == std::array<int, 3>{0, 1, -1},
                   "collideTrtPairs spells out the moments and c_i.u for this order of the D3Q19 table");
+    static_assert(D3Q19::w[3] == D3Q19::w[1] && D3Q19::w[5] == D3Q19::w[1] && D3Q19::w[9] == D3Q19::w[7] &&
+                      D3Q19::w[11] == D3Q19::w[7] && D3Q19::w[13] == D3Q19::w[7] && D3Q19::w[15] == D3Q19::w[7] &&
+                      D3Q19::w[17] == D3Q19::w[7],
+                  "collideTrtPairs takes one weight for the axis pairs and one for the diagonal pairs");
     const R wp = p.omegaPlus, wm = p.omegaMinus;
     const R sp = R(1) - R(0.5) * wp, sm = R(1) - R(0.5) * wm;
     const R keepP = R(0.5) * (R(1) - wp), keepM = R(0.5) * (R(1) - wm);
