@@ -223,7 +223,7 @@ public:
         const auto general = static_cast<double>(general_.to.size());
         return (static_cast<double>(19 * stride_ * sizeof(R) + (restSlots_.size() + tailSlots_.size()) * sizeof(std::int32_t) +
                                     restMoves_.size() * sizeof(std::uint64_t) + restStart_.size() * sizeof(std::uint32_t)) +
-                central * (2 * sizeof(std::uint16_t) + 2 * sizeof(R)) +
+                central * (2 * sizeof(std::uint16_t) + sizeof(R)) +
                 general * (2 * sizeof(std::uint16_t) + 5 * sizeof(R)) +
                 static_cast<double>(2 * central_.blockStart.size() * sizeof(std::uint32_t)) +
                 static_cast<double>(moves_.size() * sizeof(Move))) /
@@ -259,14 +259,16 @@ private:
     /// bounced f*_q(x), f_q(x) the population streamed in from x - c_q, and f*_o(x) the value x
     /// sent the other way at its previous collision, kept in `saved` (so the closure reads only
     /// what belongs to x and fuses into the collision: no separate pass over scattered memory).
-    /// CLI links, most of them, have a = 1, b = -b2 = kappa, c = 0 and keep only kappa (in b):
-    /// the links cost memory traffic, so the common case carries one coefficient.
+    /// CLI links, most of them, have a = 1, b = -b2 = kappa, c = 0 and keep only kappa (in b),
+    /// and not even f*_o(x): right after x collides, the bounced f*_q(x) is sent as
+    /// f*_q(x) - kappa f*_o(x) (both x's own), so the closure before the next collision is
+    /// f_o(x) += kappa f_q(x) (x1.04-1.07 against keeping f*_o, and 8 bytes less per link in double).
     struct LinkTable {
         std::vector<std::uint32_t> blockStart; ///< links of block k: [blockStart[k], blockStart[k+1])
         std::vector<std::uint16_t> to;         ///< o * block + lane of x: the closed population in the block
         std::vector<std::uint16_t> from;       ///< q * block + lane of x: the population streamed in from x - c_q
         std::vector<R> a, b, b2, c;            ///< central table: b = kappa only
-        std::vector<R> saved;                  ///< f*_o(x) of the last collision
+        std::vector<R> saved;                  ///< f*_o(x) of the last collision (general table only)
 
         void add(std::size_t node, int q)
         {
@@ -275,10 +277,10 @@ private:
             to.push_back(static_cast<std::uint16_t>(static_cast<std::size_t>(D3Q19::opposite(q)) * block + lane));
             from.push_back(static_cast<std::uint16_t>(static_cast<std::size_t>(q) * block + lane));
         }
-        void finish()
+        void finish(bool keepSent)
         {
             for (std::size_t k = 0; k + 1 < blockStart.size(); ++k) blockStart[k + 1] += blockStart[k];
-            saved.assign(to.size(), R(0));
+            if (keepSent) saved.assign(to.size(), R(0));
         }
     };
 
@@ -315,8 +317,8 @@ private:
             general_.b2.push_back(static_cast<R>(b2));
             general_.c.push_back(static_cast<R>(c));
         }
-        central_.finish();
-        general_.finish();
+        central_.finish(false);
+        general_.finish(true);
         hasLinks_ = !central_.to.empty() || !general_.to.empty();
         checkLinkSources();
     }
@@ -356,9 +358,9 @@ private:
         {
             const LinkTable& t = central_;
             const std::uint16_t *__restrict to = t.to.data(), *__restrict from = t.from.data();
-            const R *__restrict kappa = t.b.data(), *__restrict saved = t.saved.data();
+            const R* __restrict kappa = t.b.data();
             const std::uint32_t end = t.blockStart[k + 1];
-            for (std::uint32_t i = t.blockStart[k]; i < end; ++i) dd[to[i]] += kappa[i] * (dd[from[i]] - saved[i]);
+            for (std::uint32_t i = t.blockStart[k]; i < end; ++i) dd[to[i]] += kappa[i] * dd[from[i]];
         }
         const LinkTable& t = general_;
         const std::uint16_t *__restrict to = t.to.data(), *__restrict from = t.from.data();
@@ -369,17 +371,25 @@ private:
             dd[to[i]] = a[i] * dd[to[i]] + b[i] * dd[from[i]] + b2[i] * saved[i] + c[i];
     }
 
-    /// Keeps f*_o(x) of every link of block k (after collision).
-    void saveLinks(std::size_t k, const R (&d)[19][block])
+    /// After block k collides: keeps f*_o(x) of its general links and sends the bounced
+    /// population of each CLI link as f*_q(x) - kappa f*_o(x). No row is both: a CLI link along q
+    /// has a fluid node at x - c_q, so x has no link along o.
+    void sendLinks(std::size_t k, R (&d)[19][block])
     {
         if (!hasLinks_) return;
-        const R* __restrict dd = &d[0][0];
-        for (LinkTable* t : {&central_, &general_}) {
-            const std::uint16_t* __restrict to = t->to.data();
-            R* __restrict saved = t->saved.data();
-            const std::uint32_t end = t->blockStart[k + 1];
-            for (std::uint32_t i = t->blockStart[k]; i < end; ++i) saved[i] = dd[to[i]];
+        R* __restrict dd = &d[0][0];
+        {
+            const LinkTable& t = general_;
+            const std::uint16_t* __restrict to = t.to.data();
+            R* __restrict saved = general_.saved.data();
+            const std::uint32_t end = t.blockStart[k + 1];
+            for (std::uint32_t i = t.blockStart[k]; i < end; ++i) saved[i] = dd[to[i]];
         }
+        const LinkTable& t = central_;
+        const std::uint16_t *__restrict to = t.to.data(), *__restrict from = t.from.data();
+        const R* __restrict kappa = t.b.data();
+        const std::uint32_t end = t.blockStart[k + 1];
+        for (std::uint32_t i = t.blockStart[k]; i < end; ++i) dd[from[i]] -= kappa[i] * dd[to[i]];
     }
 
     /// The closed streamed populations of block k as they stand between steps (the even
@@ -444,7 +454,7 @@ private:
         }
         closeLinks(k, d, pending);
         collideTrtLanes<R, static_cast<int>(block)>(d, p);
-        saveLinks(k, d);
+        sendLinks(k, d);
         if (width == block)
             scatter<Odd, block>(f, begin, d, block, k * 2 * 18);
         else
