@@ -224,7 +224,7 @@ public:
         return (static_cast<double>(19 * stride_ * sizeof(R) + (restSlots_.size() + tailSlots_.size()) * sizeof(std::int32_t) +
                                     restMoves_.size() * sizeof(std::uint64_t) + restStart_.size() * sizeof(std::uint32_t)) +
                 central * (2 * sizeof(std::uint16_t) + sizeof(R)) +
-                general * (2 * sizeof(std::uint16_t) + 5 * sizeof(R)) +
+                general * (2 * sizeof(std::uint16_t) + 4 * sizeof(R)) +
                 static_cast<double>(2 * central_.blockStart.size() * sizeof(std::uint32_t)) +
                 static_cast<double>(moves_.size() * sizeof(Move))) /
                static_cast<double>(nodes_);
@@ -254,21 +254,20 @@ private:
     static constexpr std::uint8_t restFlag = 0x80; ///< in Move::whole: the move has lanes no piece holds
     static constexpr unsigned allPieces = (1u << segments) - 1; ///< in Move::whole: every piece whole
 
-    /// Every link closed by anything but halfway bounce-back, in node order, one closure rule:
-    /// f_o(x) <- a f_o(x) + b f_q(x) + b2 f*_o(x) + c before x collides, where f_o(x) is the
-    /// bounced f*_q(x), f_q(x) the population streamed in from x - c_q, and f*_o(x) the value x
-    /// sent the other way at its previous collision, kept in `saved` (so the closure reads only
-    /// what belongs to x and fuses into the collision: no separate pass over scattered memory).
-    /// CLI links, most of them, have a = 1, b = -b2 = kappa, c = 0 and keep only kappa (in b),
-    /// and not even f*_o(x): right after x collides, the bounced f*_q(x) is sent as
-    /// f*_q(x) - kappa f*_o(x) (both x's own), so the closure before the next collision is
-    /// f_o(x) += kappa f_q(x) (x1.04-1.07 against keeping f*_o, and 8 bytes less per link in double).
+    /// Every link closed by anything but halfway bounce-back, in node order, one rule for the
+    /// population f_o(x) that comes back along a link x -> x + c_q: f_o(x) = a f*_q(x) + b f_q(x)
+    /// + b2 f*_o(x) + c, with f* x's post-collision populations and f_q(x) the one streamed in from
+    /// x - c_q. x's own part is sent at its collision: the bounced population leaves as
+    /// a f*_q(x) + b2 f*_o(x) + c (sendLinks), and b f_q(x) is added when it has arrived, before
+    /// the next collision (closeLinks). So the closure reads only what belongs to x, fuses into
+    /// the collision and keeps nothing between steps (no separate pass over scattered memory).
+    /// CLI links, most of them, have a = 1, b = -b2 = kappa, c = 0 and carry only kappa (in b);
+    /// sending x's part instead of keeping f*_o(x) for the next step was x1.04-1.07 faster.
     struct LinkTable {
         std::vector<std::uint32_t> blockStart; ///< links of block k: [blockStart[k], blockStart[k+1])
         std::vector<std::uint16_t> to;         ///< o * block + lane of x: the closed population in the block
-        std::vector<std::uint16_t> from;       ///< q * block + lane of x: the population streamed in from x - c_q
+        std::vector<std::uint16_t> from;       ///< q * block + lane of x: f_q, and f*_q after the collision
         std::vector<R> a, b, b2, c;            ///< central table: b = kappa only
-        std::vector<R> saved;                  ///< f*_o(x) of the last collision (general table only)
 
         void add(std::size_t node, int q)
         {
@@ -277,10 +276,9 @@ private:
             to.push_back(static_cast<std::uint16_t>(static_cast<std::size_t>(D3Q19::opposite(q)) * block + lane));
             from.push_back(static_cast<std::uint16_t>(static_cast<std::size_t>(q) * block + lane));
         }
-        void finish(bool keepSent)
+        void finish()
         {
             for (std::size_t k = 0; k + 1 < blockStart.size(); ++k) blockStart[k + 1] += blockStart[k];
-            if (keepSent) saved.assign(to.size(), R(0));
         }
     };
 
@@ -317,8 +315,8 @@ private:
             general_.b2.push_back(static_cast<R>(b2));
             general_.c.push_back(static_cast<R>(c));
         }
-        central_.finish(false);
-        general_.finish(true);
+        central_.finish();
+        general_.finish();
         hasLinks_ = !central_.to.empty() || !general_.to.empty();
         checkLinkSources();
     }
@@ -347,10 +345,10 @@ private:
         }
     }
 
-    /// Closes the pending links of block k on its gathered populations (before collision).
-    /// The targets within a block are distinct and never a source, so the loops could be SIMD;
-    /// they are left scalar: the gathers and scatters within the block cost more on this AMD
-    /// core (double CLI x1.06-1.12 without them, float the same).
+    /// Closes the pending links of block k on its gathered populations (before collision):
+    /// f_o(x) += b f_q(x). The targets within a block are distinct and never a source, so the
+    /// loops could be SIMD; they are left scalar: the gathers and scatters within the block cost
+    /// more on this AMD core (double CLI x1.06-1.12 without them, float the same).
     void closeLinks(std::size_t k, R (&d)[19][block], bool pending) const
     {
         if (!pending || !hasLinks_) return;
@@ -364,32 +362,38 @@ private:
         }
         const LinkTable& t = general_;
         const std::uint16_t *__restrict to = t.to.data(), *__restrict from = t.from.data();
-        const R *__restrict a = t.a.data(), *__restrict b = t.b.data(), *__restrict b2 = t.b2.data(),
-                *__restrict c = t.c.data(), *__restrict saved = t.saved.data();
+        const R* __restrict b = t.b.data();
         const std::uint32_t end = t.blockStart[k + 1];
-        for (std::uint32_t i = t.blockStart[k]; i < end; ++i)
-            dd[to[i]] = a[i] * dd[to[i]] + b[i] * dd[from[i]] + b2[i] * saved[i] + c[i];
+        for (std::uint32_t i = t.blockStart[k]; i < end; ++i) dd[to[i]] += b[i] * dd[from[i]];
     }
 
-    /// After block k collides: keeps f*_o(x) of its general links and sends the bounced
-    /// population of each CLI link as f*_q(x) - kappa f*_o(x). No row is both: a CLI link along q
-    /// has a fluid node at x - c_q, so x has no link along o.
-    void sendLinks(std::size_t k, R (&d)[19][block])
+    /// After block k collides: each link's bounced population f*_q(x) is sent as
+    /// a f*_q(x) + b2 f*_o(x) + c. A general link's f*_o row may be another general link's f*_q
+    /// row (x between two walls along q), so they are all computed before any is written; a CLI
+    /// link has a fluid node at x - c_q, so x has no link along o and it can write at once.
+    void sendLinks(std::size_t k, R (&d)[19][block]) const
     {
         if (!hasLinks_) return;
         R* __restrict dd = &d[0][0];
-        {
-            const LinkTable& t = general_;
-            const std::uint16_t* __restrict to = t.to.data();
-            R* __restrict saved = general_.saved.data();
-            const std::uint32_t end = t.blockStart[k + 1];
-            for (std::uint32_t i = t.blockStart[k]; i < end; ++i) saved[i] = dd[to[i]];
-        }
+        if (general_.blockStart[k] != general_.blockStart[k + 1]) sendGeneralLinks(k, dd);
         const LinkTable& t = central_;
         const std::uint16_t *__restrict to = t.to.data(), *__restrict from = t.from.data();
         const R* __restrict kappa = t.b.data();
         const std::uint32_t end = t.blockStart[k + 1];
         for (std::uint32_t i = t.blockStart[k]; i < end; ++i) dd[from[i]] -= kappa[i] * dd[to[i]];
+    }
+
+    /// sendLinks for the general links of block k, all computed before any is written. Out of
+    /// line: its buffer in the caller's frame made CLI steps 3-7 % slower.
+    [[gnu::noinline]] void sendGeneralLinks(std::size_t k, R* __restrict dd) const
+    {
+        const LinkTable& t = general_;
+        const std::uint16_t *__restrict to = t.to.data(), *__restrict from = t.from.data();
+        const R *__restrict a = t.a.data(), *__restrict b2 = t.b2.data(), *__restrict c = t.c.data();
+        const std::uint32_t first = t.blockStart[k], end = t.blockStart[k + 1];
+        R sent[18 * block];
+        for (std::uint32_t i = first; i < end; ++i) sent[i - first] = a[i] * dd[from[i]] + b2[i] * dd[to[i]] + c[i];
+        for (std::uint32_t i = first; i < end; ++i) dd[from[i]] = sent[i - first];
     }
 
     /// The closed streamed populations of block k as they stand between steps (the even
