@@ -434,8 +434,8 @@ private:
     /// accesses contiguous, the hardware prefetchers do better alone (+5-10 % here).
     /// Plain (a lattice without links, AVX-512): each vector of the block is read into registers,
     /// collided there and written out (x1.01-1.16 against going through the block array).
-    /// Otherwise a SIMD loop over the block array, the block's links closed before (if
-    /// `pending`) and kept after collision.
+    /// Otherwise a SIMD loop over the block array, the block's links closed before the
+    /// collision (if `pending`) and their part sent after it.
     template <bool Odd, bool Plain>
     void stepBlock(R* __restrict f, std::size_t k, const CollisionParameters<R>& p, bool pending)
     {

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <array>
 #include <cmath>
 #include <random>
 
@@ -46,6 +47,12 @@ LatticeGeometry randomGeometry(bool cuts = false, bool pressure = false,
         g.pressurePlanes = PressurePlanes{2, 2e-4, -1e-4};
     }
     return g;
+}
+
+/// TRT at relaxation time tau with Lambda = 3/16 and a body force.
+CollisionParameters<double> trt(double tau, std::array<double, 3> force = {0, 0, 0})
+{
+    return {1 / tau, trtOmegaMinus(tau, 3.0 / 16), force};
 }
 
 /// Steps the reference and the fast kernel (double, then float) `steps` steps on g from rest:
@@ -140,11 +147,7 @@ TEST(AaKernel, MatchesReferenceOnLongFluidRows)
     auto g = LatticeGeometry::empty({96, 5, 6}, {true, false, false});
     addRandomSolids(g, 3, 0.01, true, 0.05, 0.95);
     g.pressurePlanes = PressurePlanes{2, 1e-4, -1e-4};
-    CollisionParameters<double> p;
-    p.omegaPlus = 1 / 0.9;
-    p.omegaMinus = trtOmegaMinus(0.9, 3.0 / 16);
-    p.force = {3e-5, 0, 1e-5};
-    expectFastMatchesReference(g, p, 30);
+    expectFastMatchesReference(g, trt(0.9, {3e-5, 0, 1e-5}), 30);
 }
 
 TEST(AaKernel, ConservesMassWithBounceBack)
@@ -176,9 +179,7 @@ TEST(AaKernel, StateRoundTripContinuesTheRun)
 {
     // A run stopped, saved and restored into a fresh kernel continues exactly as one that never stopped.
     const auto g = randomGeometry(true, true);
-    CollisionParameters<double> p;
-    p.omegaPlus = 1;
-    p.omegaMinus = trtOmegaMinus(1, 3.0 / 16);
+    const CollisionParameters<double> p = trt(1);
     const SparseLattice lattice(g);
     auto straight = makeAaKernel<double>(lattice, p);
     auto first = makeAaKernel<double>(lattice, p);
@@ -209,14 +210,10 @@ TEST(AaKernel, MatchesReferenceOnSeveralThreads)
     for (const bool cuts : {true, false}) {
         auto g = LatticeGeometry::empty({44, 40, 48}, {true, true, false});
         addRandomSolids(g, 11, 0.2, cuts, 0.02, 0.98);
-        CollisionParameters<double> p;
-        p.omegaPlus = 1 / 0.8;
-        p.omegaMinus = trtOmegaMinus(0.8, 3.0 / 16);
-        p.force = {1e-5, 2e-5, 3e-5};
         ASSERT_GT(SparseLattice(g).nodeCount(), 65536u);
         const int threads = omp_get_max_threads();
         omp_set_num_threads(3);
-        expectFastMatchesReference(g, p, 12);
+        expectFastMatchesReference(g, trt(0.8, {1e-5, 2e-5, 3e-5}), 12);
         omp_set_num_threads(threads);
     }
 }
@@ -231,10 +228,7 @@ TEST(AaKernel, FusedSweepsGiveTheSameStateBitForBit)
     for (const bool cuts : {false, true}) {
         auto g = LatticeGeometry::empty({12, 16, 40}, {true, true, true});
         addRandomSolids(g, 5, 0.25, cuts, 0.02, 0.98);
-        CollisionParameters<double> p;
-        p.omegaPlus = 1 / 0.9;
-        p.omegaMinus = trtOmegaMinus(0.9, 3.0 / 16);
-        p.force = {1e-5, -2e-5, 3e-5};
+        const CollisionParameters<double> p = trt(0.9, {1e-5, -2e-5, 3e-5});
         const SparseLattice lattice(g);
         for (const bool single : {false, true}) {
             auto fused = single ? makeAaKernel<float>(lattice, p) : makeAaKernel<double>(lattice, p);
