@@ -1,6 +1,8 @@
 // Force-biased densification of Densify.hpp (Moscinski, Bargiel, Rycerz & Jacobs 1989;
 // Bezrukov, Bargiel & Stoyan 2002): overlapping "outer" spheres push each other apart along
 // the centre line while the outer radius shrinks towards the largest overlap-free ("inner") one.
+// To jamming, neighbours also swap radii where that lowers the overlap energy (the swap moves
+// of Grigera & Parisi 2001; at zero temperature, cf. Brito, Lerner & Wyart 2018).
 #include "packfoam/generator/Densify.hpp"
 
 #include "packfoam/core/Error.hpp"
@@ -24,6 +26,8 @@ namespace {
 // Lengths inside are in units of the mean drawn radius, so displacements are O(1).
 constexpr double startFraction = 0.82;  // outer volume fraction at the start (FBA starts high)
 constexpr double contraction = 2e-4;    // per sweep: s_out -= contraction (s_out - s_in)
+constexpr double jammingContraction = 1.6e-4; // the same, to jamming: slower is denser
+constexpr long jammingSwapInterval = 100;     // to jamming: a swap pass every this many sweeps
 constexpr double mobility = 0.25;       // displacement = mobility x (sum of overlaps), cf. FBA
 constexpr double maxStep = 0.05;        // at most this displacement per sweep (mean radii)
 constexpr double checkInflation = 1e-6; // success: no overlap at radii times (1 + this)
@@ -56,10 +60,20 @@ std::vector<double> drawRadii(const RadiusSampler& sampleRadius, double targetVo
     return r;
 }
 
+/// How the outer radii shrink: to a volume fraction, or to jamming (slower, with swaps).
+struct Protocol {
+    double rate = contraction; ///< per sweep: s_out -= rate (s_out - s_in)
+    long swapInterval = 0;     ///< sweeps between swap passes; 0: the radii keep their places
+};
+
+constexpr Protocol toFraction{contraction, 0};
+constexpr Protocol toJamming{jammingContraction, jammingSwapInterval};
+
 /// The spheres being pushed apart: centres, drawn radii, a Verlet pair list.
 class Pusher {
 public:
-    Pusher(const Box& box, std::vector<double> radii, Rng& rng) : r_(std::move(radii))
+    Pusher(const Box& box, std::vector<double> radii, Rng& rng, long swapInterval = 0)
+        : r_(std::move(radii))
     {
         drawn_ = r_;
         const std::size_t n = r_.size();
@@ -106,6 +120,8 @@ public:
         for (double ri : r_)
             vol += sphereVolume(ri);
         baseFraction_ = vol / box_.volume();
+        const auto [rMin, rMaxIt] = std::minmax_element(r_.begin(), r_.end());
+        swapInterval_ = *rMin < *rMaxIt ? swapInterval : 0; // equal radii: nothing to swap
     }
 
     /// Volume fraction with radii scale·r_i.
@@ -117,12 +133,15 @@ public:
         bool freeAtCheck = true; ///< no overlap at scale `check`
     };
 
-    /// One sweep: overlaps at outer radii outer·r_i, then every sphere moves by mobility times
-    /// the sum of its overlap vectors (walls push inwards), at most maxStep; no move when the
-    /// spheres are already free at radii check·r_i (check > 0), so that what was checked is kept.
+    /// One sweep: with swaps, every swapInterval-th sweep first a swap pass at outer radii; then
+    /// overlaps at outer radii outer·r_i, and every sphere moves by mobility times the sum of
+    /// its overlap vectors (walls push inwards), at most maxStep; no move when the spheres are
+    /// already free at radii check·r_i (check > 0), so that what was checked is kept.
     Sweep sweep(double outer, double check)
     {
         ensureList(outer);
+        if (swapInterval_ > 0 && sweeps_++ % swapInterval_ == 0)
+            swaps_ += swapRadii(outer);
         Sweep sw = overlaps(outer, check);
         // Free at the check scale: these positions are the result. Pushing the overlaps that
         // remain at the (larger) outer scale would move spheres after they were checked, a
@@ -160,22 +179,33 @@ public:
         return out;
     }
 
+    /// Radii exchanged by swap passes so far.
+    long swaps() const { return swaps_; }
+
 private:
     void ensureList(double scale)
     {
         const std::size_t n = r_.size();
         if (listScale_ > 0) {
-            double maxD2 = 0;
+            double maxD2 = 0, grown = 0;
             for (std::size_t i = 0; i < n; ++i) {
                 const double dx = x_[0][i] - ref_[0][i], dy = x_[1][i] - ref_[1][i],
                              dz = x_[2][i] - ref_[2][i];
                 maxD2 = std::max(maxD2, dx * dx + dy * dy + dz * dz);
             }
-            // A pair left out was farther than listScale (ri + rj) + skin when listed.
-            if (2 * std::sqrt(maxD2) + std::max(0.0, scale - listScale_) * 2 * rMax_ < skin)
+            if (swapInterval_ > 0)
+                for (std::size_t i = 0; i < n; ++i)
+                    grown = std::max(grown, r_[i] - rListed_[i]);
+            // A pair left out was farther than listScale (ri + rj) + skin when listed; since
+            // then each centre moved by at most sqrt(maxD2) and each radius grew by at most
+            // `grown` (swaps), so it is still farther than scale (ri + rj) while this is > 0.
+            listMargin_ = skin - 2 * std::sqrt(maxD2) - std::max(0.0, scale - listScale_) * 2 * rMax_;
+            if (listMargin_ - 2 * scale * grown > 0)
                 return;
         }
         listScale_ = scale;
+        listMargin_ = skin;
+        rListed_ = r_;
         std::vector<Vec3> p(n);
         for (std::size_t i = 0; i < n; ++i)
             for (int k = 0; k < 3; ++k) {
@@ -192,6 +222,84 @@ private:
             if (dot(d, d) < cut * cut)
                 pairs_.push_back({static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j)});
         });
+        if (swapInterval_ > 0)
+            buildNeighbours();
+    }
+
+    /// Each sphere's listed neighbours (compressed rows), for the swap pass.
+    void buildNeighbours()
+    {
+        const std::size_t n = r_.size();
+        neighbourStart_.assign(n + 1, 0);
+        for (const auto& [i, j] : pairs_) {
+            ++neighbourStart_[i + 1];
+            ++neighbourStart_[j + 1];
+        }
+        for (std::size_t i = 0; i < n; ++i)
+            neighbourStart_[i + 1] += neighbourStart_[i];
+        neighbours_.resize(2 * pairs_.size());
+        std::vector<std::uint32_t> next(neighbourStart_.begin(), neighbourStart_.end() - 1);
+        for (const auto& [i, j] : pairs_) {
+            neighbours_[next[i]++] = j;
+            neighbours_[next[j]++] = i;
+        }
+    }
+
+    /// Overlap energy, sum of squared overlaps at radii scale·r, of sphere i were its radius
+    /// rho, its pair with `other` left out (walls included).
+    double energy(std::size_t i, double rho, std::size_t other, double scale) const
+    {
+        double e = 0;
+        for (std::uint32_t q = neighbourStart_[i]; q < neighbourStart_[i + 1]; ++q) {
+            const std::uint32_t k = neighbours_[q];
+            if (k == other)
+                continue;
+            const double dx = minimumImage(x_[0][k] - x_[0][i], 0);
+            const double dy = minimumImage(x_[1][k] - x_[1][i], 1);
+            const double dz = minimumImage(x_[2][k] - x_[2][i], 2);
+            const double contact = scale * (rho + r_[k]);
+            const double d2 = dx * dx + dy * dy + dz * dz;
+            if (d2 >= contact * contact)
+                continue;
+            const double h = contact - std::sqrt(d2);
+            e += h * h;
+        }
+        const double reach = scale * rho;
+        for (int k = 0; k < 3; ++k) {
+            if (box_.periodic[k])
+                continue;
+            const double below = reach - x_[k][i], above = x_[k][i] + reach - box_.length[k];
+            if (below > 0)
+                e += below * below;
+            if (above > 0)
+                e += above * above;
+        }
+        return e;
+    }
+
+    /// One pass over the listed pairs, in order: the two spheres exchange radii (and drawn
+    /// radii) where that lowers their overlap energy at this scale (the pair's own overlap does
+    /// not change). The set of radii stays the one drawn; only their places change. Returns the
+    /// exchanges.
+    long swapRadii(double scale)
+    {
+        // A radius may exceed its listed value by this much with every overlap still listed.
+        const double budget = listMargin_ / (2 * scale);
+        long count = 0;
+        for (const auto& [i, j] : pairs_) {
+            if (r_[i] == r_[j] || r_[j] - rListed_[i] >= budget || r_[i] - rListed_[j] >= budget)
+                continue;
+            const double before = energy(i, r_[i], j, scale) + energy(j, r_[j], i, scale);
+            if (before == 0)
+                continue;
+            const double after = energy(i, r_[j], j, scale) + energy(j, r_[i], i, scale);
+            if (after < before * (1 - 1e-9)) {
+                std::swap(r_[i], r_[j]);
+                std::swap(drawn_[i], drawn_[j]);
+                ++count;
+            }
+        }
+        return count;
     }
 
     double minimumImage(double d, int k) const
@@ -275,6 +383,10 @@ private:
     std::array<std::vector<double>, 3> x_, d_, ref_;
     std::vector<std::array<std::uint32_t, 2>> pairs_;
     double listScale_ = 0;
+    double listMargin_ = 0;       ///< skin left by the moves since the list was built
+    std::vector<double> rListed_; ///< radii when the list was built
+    std::vector<std::uint32_t> neighbourStart_, neighbours_;
+    long swapInterval_ = 0, sweeps_ = 0, swaps_ = 0;
 };
 
 struct PushOutcome {
@@ -284,12 +396,12 @@ struct PushOutcome {
 };
 
 /// The force-biased loop. The outer scale starts at `start` and shrinks towards the inner one
-/// (never below target·(1 + pushInflation)); with a finite target it stops at the first sweep
+/// at the protocol's rate (never below target·(1 + pushInflation)); with a finite target it stops at the first sweep
 /// with no overlap at target·(1 + checkInflation). Without one it stops when the inner scale
 /// is within jammingTolerance of the outer one. Gives up when the inner scale has not grown by
 /// jammingTolerance (relative) for jammingWindow sweeps at the floor, or at sweepsLeft.
-PushOutcome push(Pusher& system, double start, double target, const DensifyCoeffs& coeffs,
-                 long sweepsLeft)
+PushOutcome push(Pusher& system, double start, double target, const Protocol& protocol,
+                 const DensifyCoeffs& coeffs, long sweepsLeft)
 {
     PushOutcome out;
     const bool toTarget = std::isfinite(target);
@@ -312,7 +424,7 @@ PushOutcome push(Pusher& system, double start, double target, const DensifyCoeff
         } else if (++sinceBest > coeffs.jammingWindow && outer <= floorScale) {
             break;
         }
-        outer = std::max(floorScale, outer - contraction * (outer - std::min(sw.inner, outer)));
+        outer = std::max(floorScale, outer - protocol.rate * (outer - std::min(sw.inner, outer)));
     }
     return out;
 }
@@ -339,15 +451,17 @@ void requireInputs(const Box& box, const DensifyCoeffs& coeffs)
 
 namespace {
 
-/// One densification to a target; the result, or nothing with `failure` set. Adds the sweeps.
+/// One densification to a target; the result, or nothing with `failure` set. Adds the sweeps
+/// (and the swaps to the result).
 std::optional<DensifyResult> attemptFraction(const Box& box, const RadiusSampler& sampleRadius,
-                                             double targetFraction, const DensifyCoeffs& coeffs,
-                                             Rng& rng, long& sweeps, std::string& failure,
-                                             bool diagnose)
+                                             double targetFraction, const Protocol& protocol,
+                                             const DensifyCoeffs& coeffs, Rng& rng, long& sweeps,
+                                             std::string& failure, bool diagnose)
 {
-    Pusher system(box, drawRadii(sampleRadius, targetFraction * box.volume(), rng), rng);
+    Pusher system(box, drawRadii(sampleRadius, targetFraction * box.volume(), rng), rng,
+                  protocol.swapInterval);
     const double start = std::cbrt(std::max(startFraction, targetFraction) / system.baseFraction());
-    const PushOutcome out = push(system, start, 1.0, coeffs, coeffs.maxSweeps);
+    const PushOutcome out = push(system, start, 1.0, protocol, coeffs, coeffs.maxSweeps);
     sweeps += out.sweeps;
     if (!out.reached) {
         const bool ranOut = out.sweeps >= coeffs.maxSweeps;
@@ -356,7 +470,7 @@ std::optional<DensifyResult> attemptFraction(const Box& box, const RadiusSampler
             // Held at the target the pack cannot open; let the outer radii shrink to where it
             // jams, so that the message states the fraction this protocol does reach.
             const PushOutcome jam = push(system, 1.0, std::numeric_limits<double>::infinity(),
-                                         coeffs, coeffs.maxSweeps - out.sweeps);
+                                         protocol, coeffs, coeffs.maxSweeps - out.sweeps);
             sweeps += jam.sweeps;
             inner = std::max(inner, jam.inner);
         }
@@ -373,6 +487,7 @@ std::optional<DensifyResult> attemptFraction(const Box& box, const RadiusSampler
     DensifyResult result;
     result.spheres = system.spheres();
     result.sweeps = out.sweeps;
+    result.swaps = system.swaps();
     const Packing packing{box, result.spheres, {}};
     verifyPacking(packing);
     result.volumeFraction = packing.volumeFraction();
@@ -395,7 +510,7 @@ DensifyResult densifyToFraction(const Box& box, const RadiusSampler& sampleRadiu
     long sweeps = 0;
     std::string failure;
     std::optional<DensifyResult> result =
-        attemptFraction(box, sampleRadius, targetFraction, coeffs, rng, sweeps, failure, true);
+        attemptFraction(box, sampleRadius, targetFraction, toFraction, coeffs, rng, sweeps, failure, true);
     if (!result)
         throw NumericalError(failure);
     return *result;
@@ -407,30 +522,24 @@ DensifyResult densifyToJamming(const Box& box, const RadiusSampler& sampleRadius
     requireInputs(box, coeffs);
     // Pass 1: a common scale of the radii, the count fixed, until inner meets outer.
     constexpr double guess = 0.64;
-    Pusher probe(box, drawRadii(sampleRadius, guess * box.volume(), rng), rng);
+    Pusher probe(box, drawRadii(sampleRadius, guess * box.volume(), rng), rng, toJamming.swapInterval);
     const PushOutcome jam = push(probe, std::cbrt(startFraction / probe.baseFraction()),
-                                 std::numeric_limits<double>::infinity(), coeffs, coeffs.maxSweeps);
+                                 std::numeric_limits<double>::infinity(), toJamming, coeffs,
+                                 coeffs.maxSweeps);
     long sweeps = jam.sweeps;
-    // Pass 2: radii re-drawn (the law stays as drawn) for a fraction a little below that of
-    // pass 1, lowered by 0.5 % while it jams; then raised by 0.25 % while it succeeds, since
-    // holding the outer radii at a target densifies further than pass 1's free shrinking.
+    // Pass 2: radii re-drawn (the law stays as drawn) for 0.998 of pass 1's fraction, lowered
+    // by 0.5 % while it jams. The first success is the result: a further try at a higher target
+    // costs a whole densification and, when it fails, the jammingWindow besides, for at most
+    // the 0.2 % that separate the two passes.
     double target = std::min(0.89, probe.fraction(jam.inner)) * 0.998;
     std::optional<DensifyResult> best;
-    for (int attempt = 0; attempt < 10 && sweeps < coeffs.maxSweeps; ++attempt) {
+    for (int attempt = 0; attempt < 10 && sweeps < coeffs.maxSweeps && !best; ++attempt) {
         DensifyCoeffs rest = coeffs;
         rest.maxSweeps = coeffs.maxSweeps - sweeps;
         std::string failure;
         Rng trial(rng());
-        std::optional<DensifyResult> result =
-            attemptFraction(box, sampleRadius, target, rest, trial, sweeps, failure, false);
-        if (result) {
-            best = std::move(result);
-            target = std::min(0.89, target * 1.0025);
-        } else if (best) {
-            break;
-        } else {
-            target *= 0.995;
-        }
+        best = attemptFraction(box, sampleRadius, target, toJamming, rest, trial, sweeps, failure, false);
+        target *= 0.995;
     }
     if (!best) {
         std::ostringstream msg;

@@ -41,6 +41,7 @@ public:
         dense.spheres = std::move(d.spheres);
         generation["denseFraction"] = d.volumeFraction;
         generation["sweeps"] = d.sweeps;
+        generation["radiusSwaps"] = d.swaps;
         generation["jammed"] = d.jammed;
         generation["densifySeconds"] = std::chrono::duration<double>(Clock::now() - t).count();
         dense.maxFeasibleFraction = maxFeasibleFraction(d.volumeFraction * s.box.volume(), s.box, s.position);

@@ -16,6 +16,7 @@ struct DensifyResult {
     std::vector<Sphere> spheres; ///< overlap-free at the drawn radii (exact check passed)
     double volumeFraction = 0;   ///< their volume over the box volume
     long sweeps = 0;             ///< relaxation sweeps (force evaluations), all passes
+    long swaps = 0;              ///< radii exchanged between neighbours (jamming only), last pass
     bool jammed = false;         ///< true when the fraction is the jamming one (densifyToJamming)
 };
 
@@ -31,13 +32,15 @@ struct DensifyResult {
 DensifyResult densifyToFraction(const Box& box, const RadiusSampler& sampleRadius,
                                 double targetFraction, const DensifyCoeffs& coeffs, Rng& rng);
 
-/// As dense as this protocol goes. Pass 1 draws radii for a fraction of 0.64, grows their
-/// common scale with the count fixed until the growth stalls (jammingTolerance over
-/// jammingWindow sweeps) and takes the largest overlap-free scale of that configuration as
-/// the jamming fraction. Pass 2 re-draws radii for 0.998 of that fraction and densifies to it,
-/// up to ten attempts: before the first success a failed attempt lowers the target by 0.5 %,
-/// each success raises it by 0.25 %, and the first failure after a success ends the search.
-/// The densest success is returned, its radii as drawn from the law, with jammed = true.
+/// As dense as this protocol goes. Both passes shrink the outer radii more slowly than
+/// densifyToFraction does and let neighbouring spheres exchange radii where that lowers their
+/// overlap (every 100 sweeps; the set of radii stays the drawn one). Pass 1 draws radii for a
+/// fraction of 0.64, grows their common scale with the count fixed until the inner scale meets
+/// the outer one or the growth stalls (jammingTolerance over jammingWindow sweeps), and takes
+/// the largest overlap-free scale of that configuration as the jamming fraction. Pass 2
+/// re-draws radii for 0.998 of that fraction and densifies to it, up to ten attempts, each
+/// failure lowering the target by 0.5 %. The first success is returned, its radii as drawn
+/// from the law, with jammed = true.
 DensifyResult densifyToJamming(const Box& box, const RadiusSampler& sampleRadius,
                                const DensifyCoeffs& coeffs, Rng& rng);
 
