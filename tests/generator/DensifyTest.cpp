@@ -1,6 +1,7 @@
 // Tests of the force-biased densification: targets of 0.64 (equal spheres, periodic) and
 // 0.60 (uniform radii, walled) are reached without any overlap, within one sphere volume,
-// with the radii exactly as drawn; jamming mode; a target beyond jamming is an error.
+// with the radii exactly as drawn; jamming mode (lognormal radii denser than plain
+// force-biased shrinking gets, the radii as drawn); a target beyond jamming is an error.
 #include "packfoam/generator/Densify.hpp"
 
 #include "packfoam/core/Error.hpp"
@@ -9,6 +10,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <set>
 #include <string>
 
 namespace packfoam {
@@ -118,6 +121,37 @@ TEST(Densify, JammingModeEqualSpheresPeriodicBox)
     EXPECT_TRUE(r.jammed);
     EXPECT_GE(r.volumeFraction, 0.635); // about 0.64 for this protocol and size
     EXPECT_LT(r.volumeFraction, 0.70);
+}
+
+TEST(Densify, JammingModeLognormalRadiiPeriodicBoxKeepsTheDrawnRadii)
+{
+    // Lognormal radii, mean 0.1 mm and coefficient of variation 0.2 (median 0.09806 mm, gsd
+    // 1.219), about 800 spheres in a periodic cube. Force-biased shrinking without the radius
+    // swaps jams at 0.650-0.653 here (packSpheres, seeds 1-3); with them it reaches 0.655-0.66, as far as
+    // a Lubachevsky-Stillinger compression goes for this law (docs/benchmarks.md).
+    const Box box{{1.8e-3, 1.8e-3, 1.8e-3}, {true, true, true}};
+    std::set<double> drawn;
+    const RadiusSampler lognormal = [&](Rng& g) {
+        const double u = 1 - uniform01(g), v = uniform01(g);
+        const double z = std::sqrt(-2 * std::log(u)) * std::cos(2 * M_PI * v); // Box-Muller
+        const double ri = 0.09806e-3 * std::exp(std::log(1.219) * z);
+        drawn.insert(ri);
+        return ri;
+    };
+    Rng rng(1);
+    const DensifyResult r = densifyToJamming(box, lognormal, DensifyCoeffs{}, rng);
+    expectValid(box, r);
+    EXPECT_TRUE(r.jammed);
+    EXPECT_GT(r.swaps, 0);
+    EXPECT_GE(r.volumeFraction, 0.654); // 0.6551-0.6561 for seeds 7, 1, 3
+    EXPECT_LT(r.volumeFraction, 0.67);
+    // The swaps move radii between spheres; each written radius is still one that was drawn.
+    std::set<double> written;
+    for (const Sphere& s : r.spheres) {
+        EXPECT_EQ(drawn.count(s.radius), 1u) << s.radius;
+        written.insert(s.radius);
+    }
+    EXPECT_EQ(written.size(), r.spheres.size()); // no radius written twice
 }
 
 } // namespace
