@@ -529,19 +529,19 @@ DensifyResult densifyToJamming(const Box& box, const RadiusSampler& sampleRadius
     long sweeps = jam.sweeps;
     // Pass 2: radii re-drawn (the law stays as drawn) for 0.998 of pass 1's fraction, lowered
     // by 0.5 % while it jams. The first success is the result: a further try at a higher target
-    // costs a whole densification and, when it fails, the jammingWindow besides, for at most
-    // the 0.2 % that separate the two passes.
+    // costs a whole densification and, when it fails, the jammingWindow besides, for a gain of
+    // 0 to 0.25 % where it was measured (docs/benchmarks.md, 21 December 2026).
     double target = std::min(0.89, probe.fraction(jam.inner)) * 0.998;
-    std::optional<DensifyResult> best;
-    for (int attempt = 0; attempt < 10 && sweeps < coeffs.maxSweeps && !best; ++attempt) {
+    std::optional<DensifyResult> packed;
+    for (int attempt = 0; attempt < 10 && sweeps < coeffs.maxSweeps && !packed; ++attempt) {
         DensifyCoeffs rest = coeffs;
         rest.maxSweeps = coeffs.maxSweeps - sweeps;
         std::string failure;
         Rng trial(rng());
-        best = attemptFraction(box, sampleRadius, target, toJamming, rest, trial, sweeps, failure, false);
+        packed = attemptFraction(box, sampleRadius, target, toJamming, rest, trial, sweeps, failure, false);
         target *= 0.995;
     }
-    if (!best) {
+    if (!packed) {
         std::ostringstream msg;
         msg.precision(4);
         msg << "densify: no overlap-free packing was found near the jamming fraction "
@@ -549,9 +549,9 @@ DensifyResult densifyToJamming(const Box& box, const RadiusSampler& sampleRadius
             << "; raise maxSweeps or give a volumeFraction";
         throw NumericalError(msg.str());
     }
-    best->sweeps = sweeps;
-    best->jammed = true;
-    return *best;
+    packed->sweeps = sweeps;
+    packed->jammed = true;
+    return *packed;
 }
 
 } // namespace packfoam
