@@ -65,8 +65,13 @@ void readSolid(const Dictionary& d, LbmSettings& s)
 /// The flow: its axis, the sides, the drive and the pressure drive's buffers.
 void readFlow(const Dictionary& d, LbmSettings& s)
 {
-    // flowDirection: x | y | z; the axis of the mean flow; default z (the paper).
-    s.solver.flowAxis = readEnum(d, "flowDirection", axisNames, 2);
+    // flowDirection: x | y | z | all; the axis of the mean flow; default z (the paper). all: the
+    // permeability tensor, from three runs on one voxelisation, each driven along one axis with
+    // the periodicity, density planes and wall cuts a run along that axis alone would have;
+    // column j of the tensor is the run along j (PermeabilityTensor.hpp). Not with -restart.
+    const std::optional<int> direction = readEnum(d, "flowDirection", flowDirectionNames, std::make_optional(std::optional<int>(2)));
+    s.allAxes = !direction;
+    s.solver.flowAxis = direction.value_or(0);
     // sides: wall | periodic; the four faces parallel to the flow; default wall (the paper's duct).
     s.wallSides = readEnum(d, "sides", sidesNames, true);
     // drive: pressure | bodyForce; default pressure (the paper, Palabos). pressure: density

@@ -56,6 +56,7 @@ PermeabilityResult solveGrid(const VoxelGrid& grid, const Packing* packing, cons
     PermeabilityResult r;
     r.physDx = grid.spacing;
     r.cells = grid.cells;
+    r.flowAxis = settings.solver.flowAxis;
     const Units units = Units::fromTau(grid.spacing, settings.solver.tau);
     if (packing && !packing->spheres.empty()) {
         const double across = 2 * units.latticeLength(packing->minRadius());
@@ -106,6 +107,8 @@ PermeabilityResult solveGrid(const VoxelGrid& grid, const Packing* packing, cons
         solver.buffer = std::max(1, static_cast<int>(std::lround(settings.buffer * grid.cells[flow])));
     r.lattice = solveLatticePermeability(geometry, solver);
     r.permeability = units.physPermeability(r.lattice.latticePermeability);
+    for (int a = 0; a < 3; ++a) // k_a,flow = nu U_a / F (Darcy's law as a tensor, PermeabilityTensor.hpp)
+        r.tensorColumn[a] = units.physPermeability(nu * r.lattice.superficialVelocityVector[a] / r.lattice.pressureGradient);
     r.reynolds = r.lattice.superficialVelocity / r.porosity * d / nu;
     return r;
 }
@@ -120,6 +123,55 @@ PermeabilityResult computePermeability(const Packing& packing, const LbmSettings
 PermeabilityResult computePermeability(const VoxelGrid& image, const LbmSettings& settings)
 {
     return solveGrid(image, nullptr, settings);
+}
+
+bool PermeabilityTensorResult::converged() const
+{
+    return std::all_of(axes.begin(), axes.end(), [](const PermeabilityResult& r) { return !r.percolating || r.lattice.converged; });
+}
+
+bool PermeabilityTensorResult::percolating() const
+{
+    return std::any_of(axes.begin(), axes.end(), [](const PermeabilityResult& r) { return r.percolating; });
+}
+
+bool PermeabilityTensorResult::interrupted() const
+{
+    return std::any_of(axes.begin(), axes.end(), [](const PermeabilityResult& r) { return r.lattice.interrupted; });
+}
+
+namespace {
+
+/// The run along each axis on the one voxel grid, each set up as a run along that axis alone
+/// (solveGrid: periodicity, density planes, wall cuts), and the tensor of their columns. Stops
+/// after a run that was interrupted: the later axes are not run and the tensor stays empty.
+PermeabilityTensorResult solveTensor(const VoxelGrid& grid, const Packing* packing, const LbmSettings& settings)
+{
+    PermeabilityTensorResult t;
+    Matrix3 k{};
+    for (int j = 0; j < 3; ++j) {
+        LbmSettings along = settings;
+        along.allAxes = false;
+        along.solver.flowAxis = j;
+        if (settings.solver.progress) info("flowDirection all: the run driven along " + std::string(axisNames.name(j)));
+        t.axes[j] = solveGrid(grid, packing, along);
+        if (t.axes[j].lattice.interrupted) return t;
+        for (int i = 0; i < 3; ++i) k[i][j] = t.axes[j].tensorColumn[i];
+    }
+    t.tensor = permeabilityTensor(k, settings.solver.tolerance);
+    return t;
+}
+
+} // namespace
+
+PermeabilityTensorResult computePermeabilityTensor(const Packing& packing, const LbmSettings& settings)
+{
+    return solveTensor(voxelise(packing, settings.resolution), &packing, settings);
+}
+
+PermeabilityTensorResult computePermeabilityTensor(const VoxelGrid& image, const LbmSettings& settings)
+{
+    return solveTensor(image, nullptr, settings);
 }
 
 namespace {
@@ -175,17 +227,71 @@ Solid readSolid(const CaseOptions& options, const Dictionary& dict, const LbmSet
     return solid;
 }
 
-/// Warns about a result that is not a converged permeability.
-void warnUnlessConverged(const PermeabilityResult& result, const std::filesystem::path& checkpoint)
+/// Warns about a result that is not a converged permeability; `checkpoint`: where an interrupted
+/// run's state went, nullopt for a run of flowDirection all (which keeps none).
+void warnUnlessConverged(const PermeabilityResult& result, const std::optional<std::filesystem::path>& checkpoint)
 {
     if (!result.percolating) warning(result.note + "; permeability 0 is written.");
+    else if (result.lattice.interrupted && !checkpoint)
+        warning("interrupted at step " + std::to_string(result.lattice.steps) + " of the run along " +
+                std::string(axisNames.name(result.flowAxis)) +
+                "; flowDirection all keeps no checkpoint, so nothing was written (an earlier permeability.json is "
+                "left as it was). Run it again, or run the axes one at a time (flowDirection x, y, z), which restart.");
     else if (result.lattice.interrupted)
         warning("interrupted at step " + std::to_string(result.lattice.steps) + " (relative change " +
-                formatNumber(result.lattice.relativeChange, 3) + "); checkpoint " + checkpoint.string() +
+                formatNumber(result.lattice.relativeChange, 3) + "); checkpoint " + checkpoint->string() +
                 " written, the result is marked not converged. Continue with lbmPermeability -restart.");
     else if (!result.lattice.converged)
-        warning("not converged after " + std::to_string(result.lattice.steps) + " steps (relative change " +
+        warning((!checkpoint ? "the run along " + std::string(axisNames.name(result.flowAxis)) + " is " : std::string()) +
+                "not converged after " + std::to_string(result.lattice.steps) + " steps (relative change " +
                 formatNumber(result.lattice.relativeChange, 3) + "); raise maxSteps or tolerance.");
+}
+
+/// The log lines of a tensor: its rows with the convention, the principal axes, the measures.
+void logTensor(const PermeabilityTensor& t)
+{
+    const auto vector = [](const std::array<double, 3>& v, int digits) {
+        return "(" + formatNumber(v[0], digits) + " " + formatNumber(v[1], digits) + " " + formatNumber(v[2], digits) + ")";
+    };
+    info("permeability tensor [m^2], " + std::string(tensorConvention) + ":");
+    for (int i = 0; i < 3; ++i) info("  " + std::string(axisNames.name(i)) + "  " + vector(t.k[i], 5));
+    for (int n = 0; n < 3; ++n)
+        info("principal value " + formatNumber(t.principal[n], 5) + " m^2 along " + vector(t.principalAxes[n], 4));
+    info("anisotropy " + (t.anisotropy ? formatNumber(*t.anisotropy, 4) : std::string("unbounded (no flow along the last principal axis)")) +
+         ", asymmetry " + formatNumber(t.asymmetry, 3) + "; permeability (the mean of the diagonal) " +
+         formatNumber(t.meanDiagonal, 5) + " m^2 (" + formatNumber(milliDarcy(t.meanDiagonal), 5) + " mD)");
+}
+
+/// flowDirection all: the three runs, their fields (fields-x.vti, ...) and permeability.json;
+/// nothing is written when a run is interrupted.
+RunOutcome runTensor(const CaseOptions& options, const Dictionary& dict, LbmSettings settings, const Solid& solid)
+{
+    const VoxelGrid& grid = solid.grid;
+    const Packing* packing = solid.packing ? &*solid.packing : nullptr;
+    for (int a = 0; a < 3; ++a) {
+        LbmSettings along = settings;
+        along.solver.flowAxis = a;
+        checkSolvable(grid, packing, along, &dict);
+    }
+    const std::filesystem::path out = options.caseDir / "postProcessing" / "lbmPermeability";
+    const InterruptGuard guard;
+    settings.solver.stopRequested = [] { return stopWasRequested(); };
+    const PermeabilityTensorResult result = solveTensor(grid, packing, settings);
+    for (const PermeabilityResult& r : result.axes) {
+        warnUnlessConverged(r, std::nullopt);
+        if (r.lattice.interrupted) break; // the later axes did not run
+    }
+    if (result.interrupted()) return RunOutcome::Interrupted;
+    if (settings.writeFields)
+        for (int a = 0; a < 3; ++a)
+            if (result.axes[a].percolating)
+                writeFields(out / ("fields-" + std::string(axisNames.name(a)) + ".vti"), grid, result.axes[a],
+                            settings.surface ? settings.boundsLower : Vec3{});
+    Json json = permeabilityTensorJson(result, settings);
+    addMemoryJson(json, solid.memory);
+    writeJson(out / "permeability.json", json);
+    logTensor(result.tensor);
+    return RunOutcome::Finished;
 }
 
 } // namespace
@@ -194,7 +300,12 @@ RunOutcome runLbmPermeability(const CaseOptions& options, bool restart, const Su
 {
     const Dictionary dict = Dictionary::readFile(options.dictPath("lbmDict"));
     LbmSettings settings = readLbmSettings(dict);
+    if (settings.allAxes && restart)
+        dict.fail("flowDirection", "all cannot be continued with -restart: a run of the three axes keeps no checkpoint "
+                                   "(Ctrl-C stops it without writing a result). Run it again without -restart, or run the "
+                                   "axes one at a time with flowDirection x, y and z, each of which -restart continues.");
     const Solid solid = readSolid(options, dict, settings, voxeliseSurface, restart);
+    if (settings.allAxes) return runTensor(options, dict, settings, solid);
     const VoxelGrid& grid = solid.grid;
     const Packing* packing = solid.packing ? &*solid.packing : nullptr;
     checkSolvable(grid, packing, settings, &dict);

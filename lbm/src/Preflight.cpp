@@ -153,6 +153,9 @@ MemoryEstimate estimateLatticeMemory(std::array<int, 3> cells, double fluidFract
     double fields = 0;
     if (s.writeFields || bufferCells > 0) fields += 32 * nodes;
     if (s.writeFields) fields += 17 * sample;
+    // flowDirection all keeps the fields of the two earlier runs while the third runs (the
+    // populations are freed between runs; buffers cost the same along every axis).
+    if (s.writeFields && s.allAxes) fields += 2 * 32 * std::clamp(fluidFraction, 0.0, 1.0) * sample;
     e.add("fields", fields);
     // The kernel's set-up tables while the populations are filled, and the program itself:
     // measured at 128^3 (one sphere, CLI and halfway, double and float), the estimate with this

@@ -6,6 +6,7 @@
 #include "packfoam/core/VtkWriter.hpp"
 #include "packfoam/lbm/D3Q19.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <utility>
@@ -65,6 +66,68 @@ Json permeabilityJson(const PermeabilityResult& r, const LbmSettings& s)
     j["tolerance"] = s.solver.tolerance;
     j["fluidNodes"] = r.lattice.fluidNodes;
     j["bytesPerNode"] = r.lattice.bytesPerNode;
+    return j;
+}
+
+Json permeabilityTensorJson(const PermeabilityTensorResult& r, const LbmSettings& s)
+{
+    // The keys every run shares, from the run along x; what differs per run goes under `axes`.
+    LbmSettings alongX = s;
+    alongX.solver.flowAxis = 0;
+    Json j = permeabilityJson(r.axes[0], alongX);
+    const PermeabilityTensor& t = r.tensor;
+    j["flowDirection"] = "all";
+    // `permeability` of a tensor run: the mean of its diagonal (a third of its trace), a scalar
+    // that does not depend on the axes' orientation.
+    j["permeability"] = t.meanDiagonal;
+    j["permeabilityMilliDarcy"] = milliDarcy(t.meanDiagonal);
+    j["converged"] = r.converged();
+    j["interrupted"] = r.interrupted();
+    j["percolating"] = r.percolating();
+    j.erase("note");
+    Json tensor = Json::array(), values = Json::array(), axesOfPrincipal = Json::array();
+    for (int i = 0; i < 3; ++i) tensor.push_back({t.k[i][0], t.k[i][1], t.k[i][2]});
+    for (int n = 0; n < 3; ++n) {
+        values.push_back(t.principal[n]);
+        axesOfPrincipal.push_back({t.principalAxes[n][0], t.principalAxes[n][1], t.principalAxes[n][2]});
+    }
+    j["tensor"] = tensor;
+    j["tensorConvention"] = tensorConvention;
+    j["principal"] = {{"values", values}, {"axes", axesOfPrincipal}};
+    if (t.anisotropy) j["anisotropy"] = *t.anisotropy;
+    else j["anisotropy"] = nullptr;
+    j["asymmetry"] = t.asymmetry;
+    // Each run's own measures: the keys of a single-axis run that belong to one run.
+    static constexpr const char* perRun[] = {"permeability", "permeabilityMilliDarcy", "converged", "interrupted",
+                                             "percolating", "note", "steps", "relativeChange", "Mach", "Re",
+                                             "tortuosity", "latticePermeability", "wallTime", "mlups",
+                                             "permeabilityWholeDomain", "bufferCells", "measuringPlanes",
+                                             "densityPlanes", "fluidNodes"};
+    Json axes = Json::object();
+    double wallTime = 0;
+    long steps = 0;
+    double mach = 0;
+    for (int a = 0; a < 3; ++a) {
+        LbmSettings along = s;
+        along.solver.flowAxis = a;
+        const Json run = permeabilityJson(r.axes[a], along);
+        Json entry = Json::object();
+        for (const char* key : perRun)
+            if (run.contains(key)) entry[key] = run[key];
+        axes[std::string(axisNames.name(a))] = entry;
+        wallTime += r.axes[a].lattice.wallTime;
+        steps += r.axes[a].lattice.steps;
+        mach = std::max(mach, r.axes[a].lattice.mach);
+    }
+    j["axes"] = axes;
+    // Totals over the three runs (steps, wall time, the largest Mach number); the per-run values
+    // that have no total are left to `axes`.
+    for (const char* key : {"relativeChange", "Re", "tortuosity", "latticePermeability", "mlups", "permeabilityWholeDomain",
+                            "bufferCells", "measuringPlanes", "densityPlanes", "fluidNodes"})
+        j.erase(key);
+    j["wallTime"] = wallTime;
+    j["steps"] = steps;
+    j["Mach"] = mach;
     return j;
 }
 

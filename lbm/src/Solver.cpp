@@ -130,18 +130,26 @@ public:
         }
         return D3Q19::cs2 * (rho[0] - rho[1]) / (position_[1] - position_[0]);
     }
-    /// Momentum along the flow summed over the sample's nodes / the sample's cells; and the
-    /// sample's tortuosity <|u|> / <u_flow>.
-    std::array<double, 2> velocity(const std::vector<double>& velocity, const std::vector<double>& density) const
+    /// The momentum summed over the sample's nodes / the sample's cells (the superficial
+    /// velocity, each component), and the sample's tortuosity <|u|> / <u_flow>.
+    struct SampleVelocity {
+        std::array<double, 3> superficial{0, 0, 0};
+        double tortuosity = 1;
+    };
+    SampleVelocity velocity(const std::vector<double>& velocity, const std::vector<double>& density) const
     {
-        double flow = 0, speed = 0;
+        std::array<double, 3> momentum{0, 0, 0};
+        double speed = 0;
         for (std::size_t n = 0; n < inSample_.size(); ++n) {
             if (!inSample_[n]) continue;
             const double* u = &velocity[3 * n];
-            flow += density[n] * u[axis_];
+            for (int a = 0; a < 3; ++a) momentum[a] += density[n] * u[a];
             speed += std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
         }
-        return {flow / sampleCells_, flow != 0 ? speed / std::abs(flow) : 1};
+        SampleVelocity out;
+        for (int a = 0; a < 3; ++a) out.superficial[a] = momentum[a] / sampleCells_;
+        if (momentum[axis_] != 0) out.tortuosity = speed / std::abs(momentum[axis_]);
+        return out;
     }
     /// Keeps the sample's nodes of a field with `per` values per node.
     void keepSample(std::vector<double>& field, int per) const
@@ -217,7 +225,8 @@ void measure(Kernel& kernel, const FlowMoments& m, const Measure& w, std::vector
         throw NumericalError("Mach number " + formatNumber(out.mach, 3) + " at step " + std::to_string(out.steps) +
                              " exceeds " + formatNumber(s.maxMach, 3) +
                              ": the flow left the Stokes regime; nothing was written. Lower the body force.");
-    out.superficialVelocity = m.momentum[s.flowAxis] / w.cells;
+    for (int a = 0; a < 3; ++a) out.superficialVelocityVector[a] = m.momentum[a] / w.cells;
+    out.superficialVelocity = out.superficialVelocityVector[s.flowAxis];
     out.pressureGradient = s.drive == Drive::Pressure ? D3Q19::cs2 * w.drho / w.length : s.force;
     out.wholeDomainPermeability = w.nu * out.superficialVelocity / out.pressureGradient;
     out.tortuosity = m.momentum[s.flowAxis] != 0 ? m.sumSpeed / std::abs(m.momentum[s.flowAxis]) : 1;
@@ -225,9 +234,10 @@ void measure(Kernel& kernel, const FlowMoments& m, const Measure& w, std::vector
         // The sample's own flux and the pressures on its faces; the buffers left out.
         kernel.fields(velocity, density);
         out.pressureGradient = w.sample->gradient(density);
-        const auto [superficial, tortuosity] = w.sample->velocity(velocity, density);
-        out.superficialVelocity = superficial;
-        out.tortuosity = tortuosity;
+        const auto sampled = w.sample->velocity(velocity, density);
+        out.superficialVelocityVector = sampled.superficial;
+        out.superficialVelocity = sampled.superficial[s.flowAxis];
+        out.tortuosity = sampled.tortuosity;
     }
     out.latticePermeability = w.nu * out.superficialVelocity / out.pressureGradient;
 }

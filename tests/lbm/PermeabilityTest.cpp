@@ -1,6 +1,7 @@
 // Tests of lbm/src/Permeability.cpp: lbmDict keys and their errors, the non-percolating case
 // (k = 0 with the reason), the app's files: permeability.json and fields.vti, nothing written
-// when the run fails, voxel-image input, and a run stopped by SIGINT that -restart continues.
+// when the run fails, voxel-image input, a run stopped by SIGINT that -restart continues, and
+// flowDirection all: its permeability.json, its refusal of -restart, and its stop.
 #include "packfoam/lbm/Permeability.hpp"
 
 #include "packfoam/core/AtomicFile.hpp"
@@ -66,6 +67,8 @@ TEST(LbmSettings, DefaultsAndKeys)
     EXPECT_DOUBLE_EQ(d.solver.magic, 0.1875);
     EXPECT_TRUE(d.wallSides);
     EXPECT_EQ(d.solver.flowAxis, 2);
+    EXPECT_FALSE(d.allAxes);
+    EXPECT_TRUE(readLbmSettings(dict("flowDirection all;")).allAxes);
 }
 
 TEST(LbmSettings, BadValuesNameFileLineAndFix)
@@ -82,7 +85,9 @@ TEST(LbmSettings, BadValuesNameFileLineAndFix)
     EXPECT_NE(errorOf("image \"a.vti\"; boundary bouzidi;").find("halfway"), std::string::npos);
     EXPECT_NE(errorOf("image \"a.vti\"; packing \"constant/packing.csv\";").find("image"), std::string::npos);
     EXPECT_NE(errorOf("collision LBGK;").find("collision"), std::string::npos);
-    EXPECT_NE(errorOf("flowDirection w;").find("flowDirection"), std::string::npos);
+    const std::string direction = errorOf("flowDirection w;");
+    EXPECT_NE(direction.find("flowDirection"), std::string::npos) << direction;
+    EXPECT_NE(direction.find("x | y | z | all"), std::string::npos) << direction;
     EXPECT_NE(errorOf("resolution 2;").find("resolution"), std::string::npos);
     EXPECT_NE(errorOf("precision half;").find("precision"), std::string::npos);
 }
@@ -371,5 +376,82 @@ TEST(Permeability, SigintStopsTheRunAndOtherSettingsRefuseItsCheckpoint)
     } catch (const InputError& e) {
         EXPECT_NE(std::string(e.what()).find("without -restart"), std::string::npos) << e.what();
     }
+    fs::remove_all(dir);
+}
+
+TEST(Permeability, AllAxesWriteTheTensorWithItsConventionAndEachRun)
+{
+    setQuiet(true);
+    const fs::path dir = makeCase("tensor", "resolution 12; sides periodic; drive bodyForce; tolerance 1e-7; "
+                                            "flowDirection all;", 3e-4);
+    const fs::path out = dir / "postProcessing" / "lbmPermeability";
+    CaseOptions options;
+    options.caseDir = dir;
+    ASSERT_EQ(runLbmPermeability(options), RunOutcome::Finished);
+    const Json j = readJson(out / "permeability.json");
+    for (const char* key : {"tensor", "tensorConvention", "principal", "anisotropy", "asymmetry", "axes", "permeability",
+                            "permeabilityMilliDarcy", "converged", "steps", "wallTime", "Mach"})
+        EXPECT_TRUE(j.contains(key)) << key;
+    EXPECT_EQ(j["flowDirection"].get<std::string>(), "all");
+    EXPECT_NE(j["tensorConvention"].get<std::string>().find("column j"), std::string::npos);
+    EXPECT_TRUE(j["converged"].get<bool>());
+    // permeability: the mean of the diagonal; each diagonal entry is its run's permeability.
+    double trace = 0;
+    long steps = 0;
+    for (int a = 0; a < 3; ++a) {
+        const Json& run = j["axes"][std::string(axisNames.name(a))];
+        for (const char* key : {"permeability", "steps", "converged", "relativeChange", "Mach", "wallTime"})
+            EXPECT_TRUE(run.contains(key)) << axisNames.name(a) << " " << key;
+        EXPECT_DOUBLE_EQ(run["permeability"].get<double>(), j["tensor"][a][a].get<double>());
+        trace += j["tensor"][a][a].get<double>();
+        steps += run["steps"].get<long>();
+    }
+    EXPECT_NEAR(j["permeability"].get<double>(), trace / 3, 1e-12 * trace);
+    EXPECT_EQ(j["steps"].get<long>(), steps);
+    EXPECT_NEAR(j["permeabilityMilliDarcy"].get<double>(), j["permeability"].get<double>() / 9.869233e-16,
+                1e-9 * j["permeabilityMilliDarcy"].get<double>());
+    EXPECT_EQ(j["principal"]["values"].size(), 3u);
+    EXPECT_EQ(j["principal"]["axes"].size(), 3u);
+    for (const char* axis : {"x", "y", "z"}) EXPECT_TRUE(fs::exists(out / ("fields-" + std::string(axis) + ".vti"))) << axis;
+    // The one voxelisation of a sphere centred in the box: the same k along each axis as a
+    // single run along z gives.
+    writeTextFile(dir / "system" / "lbmDict", "resolution 12; sides periodic; drive bodyForce; tolerance 1e-7; flowDirection z;");
+    runLbmPermeability(options);
+    const Json single = readJson(out / "permeability.json");
+    EXPECT_NEAR(single["permeability"].get<double>() / j["tensor"][2][2].get<double>(), 1, 1e-12);
+    EXPECT_FALSE(single.contains("tensor"));
+    fs::remove_all(dir);
+}
+
+TEST(Permeability, AllAxesRefuseRestartAndAStopWritesNothing)
+{
+    setQuiet(true);
+    const fs::path dir = makeCase("tensorstop", "resolution 16; sides periodic; drive bodyForce; tolerance 1e-15; "
+                                                "maxSteps 100000; checkInterval 10;\nflowDirection all;", 3e-4);
+    const fs::path out = dir / "postProcessing" / "lbmPermeability";
+    CaseOptions options;
+    options.caseDir = dir;
+    try {
+        runLbmPermeability(options, true);
+        FAIL() << "-restart with flowDirection all was accepted";
+    } catch (const InputError& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("lbmDict:2"), std::string::npos) << what;
+        EXPECT_NE(what.find("flowDirection x, y and z"), std::string::npos) << what;
+    }
+    writeTextFile(out / "permeability.json", "{\"earlier\": true}\n");
+    std::atomic<bool> finished{false};
+    std::jthread interrupter([&] {
+        while (!finished) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(10));
+            requestStop();
+        }
+    });
+    const RunOutcome outcome = runLbmPermeability(options);
+    finished = true;
+    interrupter.join();
+    EXPECT_EQ(outcome, RunOutcome::Interrupted);
+    EXPECT_TRUE(readJson(out / "permeability.json").contains("earlier")) << "the earlier result was replaced";
+    EXPECT_FALSE(fs::exists(out / "checkpoint.bin"));
     fs::remove_all(dir);
 }

@@ -1,10 +1,13 @@
 // Tests of lbm/src/Solver.cpp: refused settings, detection of NaN and of a Mach number above
-// the limit (an error, never a result), linearity in the force and convergence reporting.
+// the limit (an error, never a result), linearity in the force, convergence reporting, and the
+// superficial velocity's transverse components (body force, and the sample's with buffers).
 #include "packfoam/lbm/Solver.hpp"
 
 #include "packfoam/core/Error.hpp"
 
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 using namespace packfoam;
 using namespace packfoam::lbm;
@@ -139,5 +142,31 @@ TEST(Solver, BufferRangeAndBodyForceRefusal)
         const std::string what = e.what();
         EXPECT_NE(what.find("buffer 2"), std::string::npos) << what;
         EXPECT_NE(what.find("drive pressure"), std::string::npos) << what;
+    }
+}
+
+TEST(Solver, SuperficialVelocityVectorCarriesTheTransverseFlux)
+{
+    // Slits at 45 degrees in x-y, periodic: driven along x, the flow follows them, (1, -1, 0).
+    auto g = LatticeGeometry::empty({16, 16, 2}, {true, true, true});
+    for (std::size_t c = 0; c < g.cellCount(); ++c) {
+        const auto p = g.coordinates(c);
+        g.solid[c] = (p[0] + p[1]) % 8 < 2;
+    }
+    for (Drive drive : {Drive::BodyForce, Drive::Pressure}) {
+        SolverSettings s = quiet();
+        s.flowAxis = 0;
+        s.drive = drive;
+        s.buffer = drive == Drive::Pressure ? 4 : 0; // continuing the periodic sample
+        s.tolerance = 1e-10;
+        const LatticeSolution r = solveLatticePermeability(g, s);
+        ASSERT_TRUE(r.converged) << driveNames.name(drive);
+        const auto& u = r.superficialVelocityVector;
+        EXPECT_EQ(u[0], r.superficialVelocity) << driveNames.name(drive);
+        EXPECT_GT(u[0], 0);
+        // Exactly along the slits with the body force; within the buffers' disturbance with the
+        // density planes (measured: -0.9996).
+        EXPECT_NEAR(u[1] / u[0], -1, drive == Drive::BodyForce ? 1e-8 : 2e-3) << driveNames.name(drive);
+        EXPECT_LT(std::abs(u[2] / u[0]), 1e-10) << driveNames.name(drive);
     }
 }

@@ -8,6 +8,7 @@
 #include "packfoam/core/Json.hpp"
 #include "packfoam/core/Packing.hpp"
 #include "packfoam/lbm/LbmSettings.hpp"
+#include "packfoam/lbm/PermeabilityTensor.hpp"
 #include "packfoam/lbm/Solver.hpp"
 
 #include <filesystem>
@@ -20,12 +21,16 @@ namespace packfoam::lbm {
 /// The physical result of a run.
 struct PermeabilityResult {
     double permeability = 0;     ///< [m^2]
+    /// The column of the permeability tensor this run gives: nu U_i / F along the flow [m^2]
+    /// (its flow component is `permeability`; zero where the pore space does not percolate).
+    std::array<double, 3> tensorColumn{0, 0, 0};
     double porosity = 0;         ///< of the voxelised pore space
     bool percolating = true;
     std::string note;            ///< why k = 0, when the pore space does not percolate
     double reynolds = 0;         ///< <u_pore> d32 / nu
     double physDx = 0;
     std::array<int, 3> cells{0, 0, 0};
+    int flowAxis = 2;            ///< the axis the run was driven along
     LatticeSolution lattice;
 };
 
@@ -37,6 +42,23 @@ PermeabilityResult computePermeability(const VoxelGrid& image, const LbmSettings
 
 /// The permeability.json contents of a result.
 Json permeabilityJson(const PermeabilityResult& result, const LbmSettings& settings);
+
+/// flowDirection all: the run along each axis and the tensor of their columns.
+struct PermeabilityTensorResult {
+    std::array<PermeabilityResult, 3> axes; ///< driven along x, y, z
+    PermeabilityTensor tensor;
+    bool converged() const;                 ///< every axis converged (or does not percolate)
+    bool percolating() const;               ///< some axis percolates
+    bool interrupted() const;               ///< a run was stopped (the later axes not run, no tensor)
+};
+
+/// One voxelisation, three runs (each as a run with flowDirection along that axis alone) and
+/// the tensor; settings.allAxes need not be set.
+PermeabilityTensorResult computePermeabilityTensor(const Packing& packing, const LbmSettings& settings);
+PermeabilityTensorResult computePermeabilityTensor(const VoxelGrid& image, const LbmSettings& settings);
+
+/// The permeability.json contents of a tensor run (docs/lbm.md, "flowDirection all").
+Json permeabilityTensorJson(const PermeabilityTensorResult& result, const LbmSettings& settings);
 
 /// Reads, checks (closed, oriented, not self-intersecting) and voxelises a closed STL in the box
 /// [lower, upper] [m] with `resolution` cells along its longest edge; the cells start at `lower`.
@@ -51,8 +73,10 @@ void requestStop();
 
 /// The app: -case DIR [-dict FILE] [-restart]; writes postProcessing/lbmPermeability/. On SIGINT
 /// it stops at the next check, writes checkpoint.bin and a result marked not converged and
-/// interrupted; `restart` continues from that checkpoint. `voxeliseSurface` serves the lbmDict
-/// key `surface`; without it a surface case is an InputError.
+/// interrupted; `restart` continues from that checkpoint. flowDirection all runs the three axes
+/// (computePermeabilityTensor); it refuses `restart`, and SIGINT stops it without writing a
+/// result or a checkpoint. `voxeliseSurface` serves the lbmDict key `surface`; without it a
+/// surface case is an InputError.
 RunOutcome runLbmPermeability(const CaseOptions& options, bool restart = false,
                               const SurfaceVoxeliser& voxeliseSurface = {});
 

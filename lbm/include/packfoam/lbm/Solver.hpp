@@ -84,6 +84,10 @@ struct LatticeSolution {
     bool periodicBuffers = false;   ///< the buffers continue the (flow-periodic) sample; false: empty
     double pressureGradient = 0;
     double superficialVelocity = 0; ///< sum of rho u_flow over the sample's fluid / the sample's cells
+    /// Every component of the superficial velocity, measured as superficialVelocity (whose flow
+    /// component it repeats): the transverse ones give the off-diagonal permeabilities
+    /// k_if = nu U_i / F_f of a run driven along f.
+    std::array<double, 3> superficialVelocityVector{0, 0, 0};
     double tortuosity = 1;          ///< <|u|> / <u_flow> over the sample's fluid
     double mach = 0;                ///< max |u| / c_s
     double latticeNu = 0;

@@ -1,0 +1,39 @@
+// The Darcy permeability tensor of three runs on one geometry, each driven along one axis:
+// U = -(K / mu) grad p (Bear 1972, Sec. 5.10), so the run driven by F along j gives column j,
+// k_ij = nu U_i / F_j. Its symmetric part's principal values and axes (Eigen's self-adjoint
+// eigensolver), their anisotropy, and how far the measured tensor is from symmetric (Stokes
+// flow gives K = K^T, Bear 1972, Sec. 5.10: what is left is the runs' own error).
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string_view>
+
+namespace packfoam::lbm {
+
+/// Stated beside every tensor that is written (permeability.json `tensorConvention`, the log).
+inline constexpr std::string_view tensorConvention =
+    "tensor[i][j] = k_ij [m^2]: column j is the run driven along axis j (x, y, z), row i the component i "
+    "of its superficial velocity; k_ij = nu <u_i> / F_j";
+
+/// A 3 x 3 matrix as rows: m[i][j].
+using Matrix3 = std::array<std::array<double, 3>, 3>;
+
+struct PermeabilityTensor {
+    Matrix3 k{};                         ///< k[i][j], [m^2] (see tensorConvention)
+    std::array<double, 3> principal{};   ///< eigenvalues of (K + K^T)/2, largest first [m^2]
+    /// principalAxes[n]: the unit eigenvector of principal[n] (its sign: largest component positive).
+    std::array<std::array<double, 3>, 3> principalAxes{};
+    /// principal[0] / principal[2]; nullopt when the smallest is not resolved from zero (at or
+    /// below max(floor, asymmetry) times the largest diagonal entry: a direction without flow).
+    std::optional<double> anisotropy;
+    double asymmetry = 0;                ///< max |k_ij - k_ji| / max |k_ii|
+    double meanDiagonal = 0;             ///< (k_xx + k_yy + k_zz) / 3 [m^2]
+};
+
+/// The tensor of the columns k[.][j] of the runs driven along j. `floor` is the relative level
+/// below which a principal value counts as zero for the anisotropy (the runs' tolerance); the
+/// asymmetry raises it where it is larger.
+PermeabilityTensor permeabilityTensor(const Matrix3& k, double floor);
+
+} // namespace packfoam::lbm

@@ -1,0 +1,50 @@
+// The permeability tensor from its three columns: principal values and axes of the symmetric
+// part with Eigen's SelfAdjointEigenSolver (tridiagonalisation and symmetric QR, to rounding), the anisotropy and the asymmetry (PermeabilityTensor.hpp).
+#include "packfoam/lbm/PermeabilityTensor.hpp"
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+
+namespace packfoam::lbm {
+
+PermeabilityTensor permeabilityTensor(const Matrix3& k, double floor)
+{
+    PermeabilityTensor t;
+    t.k = k;
+    Eigen::Matrix3d symmetric;
+    double diagonal = 0, skew = 0;
+    for (int i = 0; i < 3; ++i) {
+        diagonal = std::max(diagonal, std::abs(k[i][i]));
+        t.meanDiagonal += k[i][i] / 3;
+        for (int j = 0; j < 3; ++j) {
+            symmetric(i, j) = 0.5 * (k[i][j] + k[j][i]);
+            skew = std::max(skew, std::abs(k[i][j] - k[j][i]));
+        }
+    }
+    t.asymmetry = diagonal > 0 ? skew / diagonal : 0;
+    // Finite input only: Eigen checks nothing in a Release build.
+    bool finite = true;
+    for (const auto& row : k)
+        for (double v : row) finite = finite && std::isfinite(v);
+    if (!finite || diagonal == 0) return t;
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(symmetric);
+    const Eigen::Vector3d values = solver.eigenvalues();   // ascending
+    const Eigen::Matrix3d vectors = solver.eigenvectors(); // columns
+    for (int n = 0; n < 3; ++n) {
+        const int from = 2 - n; // largest first
+        t.principal[n] = values(from);
+        Eigen::Vector3d v = vectors.col(from).normalized();
+        int largest = 0;
+        for (int a = 1; a < 3; ++a)
+            if (std::abs(v(a)) > std::abs(v(largest)) + 1e-12) largest = a;
+        if (v(largest) < 0) v = -v;
+        for (int a = 0; a < 3; ++a) t.principalAxes[n][a] = v(a);
+    }
+    const double zero = std::max(floor, t.asymmetry) * diagonal;
+    if (t.principal[2] > zero) t.anisotropy = t.principal[0] / t.principal[2];
+    return t;
+}
+
+} // namespace packfoam::lbm
