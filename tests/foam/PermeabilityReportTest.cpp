@@ -1,6 +1,7 @@
 // Tests utilities/src/PermeabilityReport.cpp: the Zick & Homsy (1982) and Kozeny–Carman
 // references, file patterns, missing and unconverged runs, Richardson extrapolation (Celik et
-// al. 2008) on manufactured series, the written report, its checks and its gnuplot plots.
+// al. 2008) on manufactured series, the written report, its checks and its gnuplot plots, and a
+// run's permeability tensor.
 #include "packfoam/core/AtomicFile.hpp"
 #include "packfoam/core/Dictionary.hpp"
 #include "packfoam/core/Error.hpp"
@@ -237,6 +238,50 @@ TEST(PermeabilityReport, ReportShowsMissingAndUnconvergedAndChecksFail)
         EXPECT_EQ(std::string(e.what()).find("lbm-24"), std::string::npos) << e.what();
     }
     EXPECT_TRUE(fs::is_regular_file(s.outputDir / "report.md"));
+}
+
+TEST(PermeabilityReport, ATensorRunShowsItsTensorPrincipalValuesAndAnisotropy)
+{
+    TempDir t;
+    writeLbmRun(t.path() / "scalar", 16, 1e-9, true, 0.5);
+    Json j;
+    j["method"] = "lbm";
+    j["collision"] = "TRT";
+    j["flowDirection"] = "all";
+    j["permeability"] = 2e-9;
+    j["converged"] = true;
+    j["resolution"] = 16;
+    j["tensor"] = {{3e-9, -1e-10, 0}, {-1e-10, 2e-9, 0}, {0, 0, 1e-9}};
+    j["tensorConvention"] = "column j is the run driven along axis j";
+    j["principal"] = {{"values", {3.01e-9, 1.99e-9, 1e-9}}, {"axes", {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}}};
+    j["anisotropy"] = 3.01;
+    j["asymmetry"] = 1e-4;
+    writeJson(t.path() / "tensor" / "postProcessing" / "lbmPermeability" / "permeability.json", j);
+    j["tensor"] = {{1, 2}, {3, 4}};
+    writeJson(t.path() / "broken" / "postProcessing" / "lbmPermeability" / "permeability.json", j);
+    writeTextFile(t.path() / "system" / "reportDict",
+                  "results ( \"scalar/postProcessing/lbmPermeability/permeability.json\"\n"
+                  "  \"tensor/postProcessing/lbmPermeability/permeability.json\"\n"
+                  "  \"broken/postProcessing/lbmPermeability/permeability.json\" );\nplots false;\n");
+    const ReportSettings s = readReportSettings(Dictionary::readFile(t.path() / "system" / "reportDict"), t.path());
+    const auto rows = collectRows(s);
+    ASSERT_EQ(rows.size(), 3u);
+    EXPECT_FALSE(rows[0].tensor);
+    ASSERT_TRUE(rows[1].tensor);
+    EXPECT_DOUBLE_EQ(rows[1].tensor->k[0][1], -1e-10);
+    EXPECT_DOUBLE_EQ(*rows[1].tensor->anisotropy, 3.01);
+    EXPECT_TRUE(rows[2].missing);
+    EXPECT_NE(rows[2].note.find("3 rows of 3 numbers"), std::string::npos) << rows[2].note;
+    const Json report = writePermeabilityReport(s);
+    const std::string md = readTextFile(s.outputDir / "report.md");
+    EXPECT_NE(md.find("## Permeability tensors"), std::string::npos) << md;
+    EXPECT_NE(md.find("column j is the run driven along axis j"), std::string::npos) << md;
+    EXPECT_NE(md.find("| x | 3e-09 | -1e-10 | 0 |"), std::string::npos) << md;
+    EXPECT_NE(md.find("anisotropy 3.01"), std::string::npos) << md;
+    EXPECT_NE(md.find("mean of the tensor's diagonal"), std::string::npos) << md;
+    EXPECT_FALSE(report["cases"][0].contains("tensor"));
+    EXPECT_DOUBLE_EQ(report["cases"][1]["tensor"][1][1].get<double>(), 2e-9);
+    EXPECT_DOUBLE_EQ(report["cases"][1]["principal"][0].get<double>(), 3.01e-9);
 }
 
 TEST(PermeabilityReport, BadReportDictNamesTheKey)

@@ -65,6 +65,30 @@ std::optional<double> numberOf(const Json& j, const char* key)
     return it->get<double>();
 }
 
+/// `tensor` (3 x 3 numbers) and what goes with it: principal values, anisotropy, asymmetry.
+ReportTensor tensorFromJson(const Json& j, const fs::path& file)
+{
+    const Json& k = j["tensor"];
+    const auto isTriple = [](const Json& v) {
+        return v.is_array() && v.size() == 3 && std::all_of(v.begin(), v.end(), [](const Json& x) { return x.is_number(); });
+    };
+    if (!k.is_array() || k.size() != 3 || !std::all_of(k.begin(), k.end(), isTriple))
+        throw InputError(file.string() + ": tensor is " + k.dump().substr(0, 80) +
+                         ", not 3 rows of 3 numbers [m^2]; rewrite the file with lbmPermeability (flowDirection all).");
+    ReportTensor t;
+    for (int i = 0; i < 3; ++i)
+        for (int c = 0; c < 3; ++c) t.k[i][c] = k[i][c].get<double>();
+    if (j.contains("tensorConvention") && j["tensorConvention"].is_string()) t.convention = j["tensorConvention"].get<std::string>();
+    if (j.contains("principal") && j["principal"].is_object() && j["principal"].contains("values") &&
+        isTriple(j["principal"]["values"])) {
+        const Json& v = j["principal"]["values"];
+        t.principal = std::array<double, 3>{v[0].get<double>(), v[1].get<double>(), v[2].get<double>()};
+    }
+    t.anisotropy = numberOf(j, "anisotropy");
+    t.asymmetry = numberOf(j, "asymmetry");
+    return t;
+}
+
 } // namespace
 
 namespace detail {
@@ -173,6 +197,7 @@ ReportRow rowFromJson(const Json& j, const std::string& name, const fs::path& fi
     if (!r.steps) r.steps = numberOf(j, "iterations");
     if (j.contains("note") && j["note"].is_string()) r.note = j["note"].get<std::string>();
     if (r.permeability && !std::isfinite(*r.permeability)) r.permeability.reset();
+    if (j.contains("tensor")) r.tensor = tensorFromJson(j, file);
     return r;
 }
 
@@ -283,6 +308,15 @@ Json writePermeabilityReport(const ReportSettings& settings)
         if (r.reference) e["reference"] = r.reference->permeability;
         put("relativeError", r.relativeError());
         if (!r.note.empty()) e["note"] = r.note;
+        if (r.tensor) {
+            Json tensor = Json::array();
+            for (const auto& row : r.tensor->k) tensor.push_back({row[0], row[1], row[2]});
+            e["tensor"] = tensor;
+            if (!r.tensor->convention.empty()) e["tensorConvention"] = r.tensor->convention;
+            if (r.tensor->principal) e["principal"] = *r.tensor->principal;
+            if (r.tensor->anisotropy) e["anisotropy"] = *r.tensor->anisotropy;
+            put("asymmetry", r.tensor->asymmetry);
+        }
         list.push_back(e);
     }
     j["cases"] = list;

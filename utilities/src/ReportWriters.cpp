@@ -98,6 +98,27 @@ std::string formatReportMarkdown(const ReportSettings& settings, const std::vect
         if (!r.note.empty()) md << "- " << r.name << ": " << r.note << "\n";
     if (std::any_of(rows.begin(), rows.end(), [](const ReportRow& r) { return !r.note.empty(); })) md << "\n";
 
+    if (std::any_of(rows.begin(), rows.end(), [](const ReportRow& r) { return r.tensor.has_value(); })) {
+        md << "## Permeability tensors\n\n"
+           << "Runs of the three axes: their k in the table above is the mean of the tensor's diagonal.\n\n";
+        for (const ReportRow& r : rows) {
+            if (!r.tensor) continue;
+            const ReportTensor& t = *r.tensor;
+            md << "### " << r.name << " (" << r.series << ")\n\n";
+            if (!t.convention.empty()) md << t.convention << ".\n\n";
+            md << "| k m² | x | y | z |\n|---|---|---|---|\n";
+            for (int i = 0; i < 3; ++i)
+                md << "| " << "xyz"[i] << " | " << formatNumber(t.k[i][0], 5) << " | " << formatNumber(t.k[i][1], 5) << " | "
+                   << formatNumber(t.k[i][2], 5) << " |\n";
+            md << "\n";
+            if (t.principal)
+                md << "Principal values " << formatNumber((*t.principal)[0], 5) << ", " << formatNumber((*t.principal)[1], 5)
+                   << ", " << formatNumber((*t.principal)[2], 5) << " m²; ";
+            md << "anisotropy " << (t.anisotropy ? formatNumber(*t.anisotropy, 4) : std::string("unbounded (a direction without flow)"))
+               << "; asymmetry " << cell(t.asymmetry, 3) << ".\n\n";
+        }
+    }
+
     const auto agreement = solverAgreement(rows);
     if (agreement.size() > 1) {
         md << "## Agreement between the methods (finest converged run of each)\n\n"

@@ -8,6 +8,7 @@
 #include "packfoam/core/Json.hpp"
 #include "packfoam/core/PoreSpaceMeasures.hpp"
 
+#include <array>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -61,6 +62,16 @@ struct ReportSettings {
     bool requireAll = false;
 };
 
+/// The permeability tensor of a run of the three axes (permeability.json `tensor`; lbmPermeability
+/// flowDirection all, docs/lbm.md), as the report shows it.
+struct ReportTensor {
+    std::array<std::array<double, 3>, 3> k{}; ///< [m^2], rows i, columns j: the run driven along j
+    std::string convention;                   ///< the file's `tensorConvention`
+    std::optional<std::array<double, 3>> principal; ///< largest first [m^2]
+    std::optional<double> anisotropy;         ///< largest / smallest principal value; absent: unbounded
+    std::optional<double> asymmetry;          ///< max |k_ij - k_ji| / max |k_ii|
+};
+
 /// One row of the table: a run read from its permeability.json, or a missing one.
 struct ReportRow {
     std::string name;    ///< the case folder, relative to the report's case
@@ -77,6 +88,8 @@ struct ReportRow {
     std::optional<double> porosity;
     std::optional<ReferenceValue> reference; ///< the row's own or the report's reference
     std::string note;
+    /// A run of the three axes: its tensor (then `permeability` is the mean of its diagonal).
+    std::optional<ReportTensor> tensor;
 
     /// (k − k_ref)/k_ref when both are known.
     std::optional<double> relativeError() const;
@@ -117,7 +130,8 @@ ReferenceValue referenceFromPacking(const std::string& type, const Packing& pack
 /// Expands `pattern` (relative to caseDir; `*` and `?` inside components) to the files it names.
 std::vector<std::filesystem::path> expandPattern(const std::filesystem::path& caseDir, const std::string& pattern);
 
-/// The row of one permeability.json (already read); name is the case label.
+/// The row of one permeability.json (already read); name is the case label. A `tensor` that is not
+/// 3 x 3 numbers is an InputError naming the file.
 ReportRow rowFromJson(const Json& j, const std::string& name, const std::filesystem::path& file);
 
 /// Every row: matched files in order, a missing row for each pattern that matches nothing.
