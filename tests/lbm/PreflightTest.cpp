@@ -170,6 +170,24 @@ TEST(Preflight, MemoryEstimateCountsNodesLinksAndMasks)
     EXPECT_EQ(gridCells({1e-3, 5e-4, 1e-3}, 16), (std::array<int, 3>{16, 8, 16}));
 }
 
+TEST(Preflight, AllAxesKeepTheFieldsOfTwoEarlierRuns)
+{
+    LbmSettings s;
+    s.solver.drive = Drive::BodyForce;
+    s.buffer = 0;
+    s.interpolation.reset();
+    const auto fields = [&](bool all) {
+        s.allAxes = all;
+        for (const MemoryItem& item : estimateLatticeMemory({100, 100, 100}, 0.5, 0, s).items)
+            if (item.what == "fields") return item.bytes;
+        return 0.0;
+    };
+    // Velocity and density (32 B per fluid node of the sample) of the x and y runs while z runs.
+    EXPECT_DOUBLE_EQ(fields(true) - fields(false), 2 * 32 * 0.5e6);
+    s.writeFields = false;
+    EXPECT_DOUBLE_EQ(fields(true), fields(false));
+}
+
 TEST(Preflight, LatticeTooLargeIsRefusedBeforeAllocating)
 {
     // resolution 1280 on a 1 mm box ended in std::bad_alloc after allocating (or a silent kill).

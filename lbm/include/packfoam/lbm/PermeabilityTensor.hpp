@@ -22,7 +22,8 @@ using Matrix3 = std::array<std::array<double, 3>, 3>;
 struct PermeabilityTensor {
     Matrix3 k{};                         ///< k[i][j], [m^2] (see tensorConvention)
     std::array<double, 3> principal{};   ///< eigenvalues of (K + K^T)/2, largest first [m^2]
-    /// principalAxes[n]: the unit eigenvector of principal[n] (its sign: largest component positive).
+    /// principalAxes[n]: the unit eigenvector of principal[n] (its sign: its largest component, the
+    /// first of equal ones, positive).
     std::array<std::array<double, 3>, 3> principalAxes{};
     /// principal[0] / principal[2]; nullopt when the smallest is not resolved from zero (at or
     /// below max(floor, asymmetry) times the largest diagonal entry: a direction without flow).
