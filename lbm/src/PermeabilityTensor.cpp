@@ -40,7 +40,7 @@ PermeabilityTensor permeabilityTensor(const Matrix3& k, double floor)
         for (int a = 1; a < 3; ++a)
             if (std::abs(v(a)) > std::abs(v(largest)) + 1e-12) largest = a;
         if (v(largest) < 0) v = -v;
-        for (int a = 0; a < 3; ++a) t.principalAxes[n][a] = v(a);
+        for (int a = 0; a < 3; ++a) t.principalAxes[n][a] = v(a) + 0.0; // no -0 in the files
     }
     const double zero = std::max(floor, t.asymmetry) * diagonal;
     if (t.principal[2] > zero) t.anisotropy = t.principal[0] / t.principal[2];

@@ -23,7 +23,8 @@ struct PermeabilityTensor {
     Matrix3 k{};                         ///< k[i][j], [m^2] (see tensorConvention)
     std::array<double, 3> principal{};   ///< eigenvalues of (K + K^T)/2, largest first [m^2]
     /// principalAxes[n]: the unit eigenvector of principal[n] (its sign: its largest component, the
-    /// first of equal ones, positive).
+    /// first of equal ones, positive). Equal principal values share a plane (or all space): their
+    /// axes are then one orthonormal choice in it.
     std::array<std::array<double, 3>, 3> principalAxes{};
     /// principal[0] / principal[2]; nullopt when the smallest is not resolved from zero (at or
     /// below max(floor, asymmetry) times the largest diagonal entry: a direction without flow).
