@@ -4,6 +4,7 @@
 // Settings follow docs/openfoam.md, "OpenFOAM v1912 as packaged by Debian".
 #include "CaseFiles.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <sstream>
 
@@ -93,6 +94,11 @@ std::string poreMeshParameters(const CaseGeometry& g, const PoreMeshSettings& s)
       << "boundaryPatches\n(\n" << boundaryPatches(g, s) << ");\n\n"
       << "// Refinement levels (min max) at the sphere surfaces.\n"
       << "surfaceLevel (" << s.surfaceLevel[0] << ' ' << s.surfaceLevel[1] << ");\n\n"
+      << "// Prism layers on the sphere surfaces (poreMeshDict layers, layerThickness: each layer's\n"
+      << "// thickness over the surface cell size).\n"
+      << "addSurfaceLayers " << (s.layers > 0 ? "true" : "false") << ";\n"
+      << "surfaceLayers " << std::max(s.layers, 1) << ";\n"
+      << "layerThickness " << num(s.layerThickness) << ";\n\n"
       << "// Chosen by poreMesh in the largest connected pore, checked outside every sphere.\n"
       << "locationInMesh " << vec(g.locationInMesh) << ";\n";
     return o.str();

@@ -341,6 +341,7 @@ Json computeFoamPermeability(const fs::path& caseDir, double wallTime)
     j["surfaceLevel"] = info_.at("surfaceLevel");
     j["contacts"] = info_.at("contacts");
     j["contactFactor"] = info_.at("contactFactor");
+    j["layers"] = info_.value("layers", 0); // cases written before the key: none
     writeJson(caseDir / "postProcessing" / "foamPermeability" / "permeability.json", j);
     return j;
 }

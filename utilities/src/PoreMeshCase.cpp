@@ -168,6 +168,8 @@ Json caseJson(const CaseGeometry& g, const PoreSpace& pores, const PoreMeshSetti
     j["background"] = s.background;
     j["backgroundCells"] = {g.cells[0], g.cells[1], g.cells[2]};
     j["surfaceLevel"] = {s.surfaceLevel[0], s.surfaceLevel[1]};
+    j["layers"] = s.layers;
+    j["layerThickness"] = s.layerThickness;
     j["contacts"] = std::string(contactsNames.name(s.contacts));
     j["contactFactor"] = s.contactFactor;
     j["triangles"] = triangles;

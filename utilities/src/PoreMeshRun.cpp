@@ -33,6 +33,22 @@ CheckMeshSummary parseCheckMeshLog(const std::string& text)
     return c;
 }
 
+std::optional<LayerSummary> parseLayerSummary(const std::string& text, const std::string& patch)
+{
+    const auto table = text.rfind("patch   faces    layers");
+    if (table == std::string::npos) return std::nullopt;
+    // patch  faces  mean layers  thickness [m]  thickness [%]
+    std::smatch m;
+    const std::string rest = text.substr(table);
+    if (!std::regex_search(rest, m, std::regex("\\n" + patch + R"(\s+(\d+)\s+([-+0-9.eE]+)\s+([-+0-9.eE]+)\s+([-+0-9.eE]+))")))
+        return std::nullopt;
+    LayerSummary l;
+    l.faces = parseCount(m[1].str()).value_or(0);
+    l.meanLayers = parseReal(m[2].str()).value_or(0);
+    l.thicknessPercent = parseReal(m[4].str()).value_or(0);
+    return l;
+}
+
 namespace {
 
 struct MeshingRuns {
@@ -77,6 +93,11 @@ Json meshReport(const CheckMeshSummary& summary, const Json& caseInfo, const Mes
     r["blockMeshTime"] = runs.blockMesh.wallSeconds;
     r["snappyHexMeshTime"] = runs.snappyHexMesh.wallSeconds;
     r["ranks"] = ranks;
+    if (const auto layers = parseLayerSummary(readTextFile(runs.snappyHexMesh.log))) {
+        r["layersRequested"] = caseInfo.value("layers", 0);
+        r["layersMean"] = layers->meanLayers;
+        r["layerThicknessPercent"] = layers->thicknessPercent;
+    }
     return r;
 }
 

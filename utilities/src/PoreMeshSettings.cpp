@@ -9,7 +9,7 @@ namespace packfoam::foam {
 namespace {
 
 const std::initializer_list<std::string_view> poreMeshKeys = {
-    "flowDirection", "sides", "drive", "background", "surfaceLevel", "contacts", "buffer",
+    "flowDirection", "sides", "drive", "background", "surfaceLevel", "layers", "layerThickness", "contacts", "buffer",
     "sphereRefinement", "flowRateTolerance", "flowRateWindow", "maxIterations", "surface", "bounds"};
 
 std::string formatLevel(const std::vector<double>& level)
@@ -102,6 +102,8 @@ PoreMeshSettings readPoreMeshSettings(const Dictionary& dict)
     if (dict.found("drive")) s.drive = readEnum(dict, "drive", driveNames);
     s.background = static_cast<int>(dict.getIntOr("background", 32, Range::closed(4, 1000)));
     if (dict.found("surfaceLevel")) s.surfaceLevel = readSurfaceLevel(dict);
+    s.layers = static_cast<int>(dict.getIntOr("layers", 2, Range::closed(0, 10)));
+    s.layerThickness = dict.getScalarOr("layerThickness", 0.4, Range::closed(0.15, 1));
     if (dict.found("contacts")) readContacts(dict, s);
     s.buffer = dict.getScalarOr("buffer", 0.0, Range::closed(0, 10));
     if (dict.found("sphereRefinement"))

@@ -44,6 +44,13 @@ inline constexpr EnumNames<Contacts, 3> contactsNames{
 ///                                            along the flow and buffer is 0, else pressure
 ///   background     integer in [4, 1000]      hex cells along the longest box edge; default 32
 ///   surfaceLevel   (min max), 0 <= min <= max <= 6   snappy refinement at the spheres; (0 0)
+///   layers         integer in [0, 10]        prism layers that snappyHexMesh grows on the sphere
+///                                            surfaces; default 2 (0: none). They take the wall
+///                                            cells' first-order shear error out of the snapped
+///                                            cells (docs/validation.md, "Prism layers")
+///   layerThickness number in [0.15, 1]       each layer's thickness over the surface cell size
+///                                            (snappy's relative finalLayerThickness, expansion
+///                                            1); default 0.4
 ///   contacts       raw | shrink F | grow F   F in [0.9, 1) / (1, 1.1]: radii times F, a model
 ///                                            change of several percent in k; default raw
 ///   buffer         number in [0, 10]         empty inlet/outlet sections, as a fraction of
@@ -68,6 +75,8 @@ struct PoreMeshSettings {
     std::optional<Drive> drive;     ///< not given: chosen from the packing
     int background = 32;
     std::array<int, 2> surfaceLevel{0, 0};
+    int layers = 2;
+    double layerThickness = 0.4;
     Contacts contacts = Contacts::raw;
     double contactFactor = 1.0;
     double buffer = 0.0;
@@ -206,6 +215,18 @@ struct CheckMeshSummary {
 
 /// Parses a checkMesh log ("cells:", "Total volume =", "Number of regions:", "Mesh OK.").
 CheckMeshSummary parseCheckMeshLog(const std::string& text);
+
+/// What snappyHexMesh's layer stage says of the sphere patch: the mean number of layers per
+/// face and their thickness as a percentage of the asked-for one.
+struct LayerSummary {
+    long faces = 0;
+    double meanLayers = 0;
+    double thicknessPercent = 0;
+};
+
+/// Parses the last "patch faces layers overall thickness" table of a snappyHexMesh log for
+/// the patch `patch`; nullopt when the log has none (layers off, or the stage did not run).
+std::optional<LayerSummary> parseLayerSummary(const std::string& text, const std::string& patch = "spheres");
 
 /// Runs blockMesh, snappyHexMesh -overwrite and checkMesh in the case (log.<app> each); with
 /// ranks > 1 snappyHexMesh runs on that many MPI ranks (decomposePar, method simple; mpirun;
