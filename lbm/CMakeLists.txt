@@ -1,12 +1,14 @@
 # packfoam::lbm — voxelised packings on a D3Q19 lattice: collision operators, kernels,
-# bounce-back walls, body-force drive and Darcy permeability; app lbmPermeability.
+# bounce-back walls, body-force drive and Darcy permeability, the conduction solve (Eigen's
+# conjugate gradients) for the formation factor; app lbmPermeability.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 file(GLOB lbm_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(packfoam_lbm ${lbm_sources})
 add_library(packfoam::lbm ALIAS packfoam_lbm)
 target_include_directories(packfoam_lbm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(packfoam_lbm
   PUBLIC packfoam::core OpenMP::OpenMP_CXX
-  PRIVATE packfoam_warnings packfoam_native)
+  PRIVATE Eigen3::Eigen packfoam_warnings packfoam_native)
 
 add_executable(lbmPermeability apps/lbmPermeability.cpp)
 # The app links pores to voxelise an STL surface; the library stays free of CGAL.

@@ -153,6 +153,10 @@ void readRun(const Dictionary& d, LbmSettings& s)
     s.latticeForce = d.findScalar("latticeForce", Range{0, 1e-2, true, false});
     // writeFields: bool; write velocity, pressure and solid as .vti; default true.
     s.writeFields = d.getBoolOr("writeFields", true);
+    // conduction: bool; after the flow, solve Laplace's equation for the electrical potential in
+    // the pore space (insulating solid) and write the formation factor, the electrical tortuosity
+    // and Archie's exponent (Conduction.hpp); default true.
+    s.conduction = d.getBoolOr("conduction", true);
 }
 
 } // namespace
@@ -166,7 +170,8 @@ LbmSettings readLbmSettings(const Dictionary& d)
     readCollision(d, s);
     readRun(d, s);
     d.warnUnused({"packing", "image", "dims", "voxelSize", "surface", "bounds", "boundary", "resolution", "flowDirection", "sides", "drive", "buffer", "buffers",
-                  "collision", "tau", "magic", "precision", "tolerance", "maxSteps", "checkInterval", "paperCriterion", "reynolds", "latticeForce", "writeFields"});
+                  "collision", "tau", "magic", "precision", "tolerance", "maxSteps", "checkInterval", "paperCriterion", "reynolds", "latticeForce", "writeFields",
+                  "conduction"});
     return s;
 }
 

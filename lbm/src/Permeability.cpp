@@ -1,7 +1,8 @@
 // lbmPermeability's run: the solid on its voxel grid (packing, voxel image or closed STL
 // surface), a forcing for the Stokes regime, the solve, and its files and messages. Darcy
 // permeability k = nu U / F (lattice) times dx^2 (Units); Kozeny-Carman (Carman 1937) estimates
-// k only to pick the force. The settings are read in LbmSettings.cpp, the result files written
+// k only to pick the force; after the flow, the conduction solve on the same lattice gives the
+// formation factor (Conduction.cpp). The settings are read in LbmSettings.cpp, the result files written
 // in ResultFiles.cpp, checkpoints in Checkpoint.cpp and Ctrl-C caught in Interrupt.cpp.
 #include "packfoam/lbm/Permeability.hpp"
 
@@ -107,6 +108,17 @@ PermeabilityResult solveGrid(const VoxelGrid& grid, const Packing* packing, cons
     r.lattice = solveLatticePermeability(geometry, solver);
     r.permeability = units.physPermeability(r.lattice.latticePermeability);
     r.reynolds = r.lattice.superficialVelocity / r.porosity * d / nu;
+    // After the flow, whose populations are released by now: the conduction solve's few doubles
+    // per fluid cell stay below them, so the run's peak memory is the LBM's (Preflight.cpp).
+    if (settings.conduction && !r.lattice.interrupted) {
+        ConductionSettings conduction;
+        conduction.flowAxis = flow;
+        r.conduction = solveConduction(geometry, conduction);
+        if (!r.conduction->converged)
+            warning("the conduction solve stopped after " + std::to_string(r.conduction->iterations) +
+                    " iterations at relative residual " + formatNumber(r.conduction->relativeResidual, 3) +
+                    " (tolerance " + formatNumber(conduction.tolerance, 3) + "); the formation factor is marked not converged.");
+    }
     return r;
 }
 
@@ -219,7 +231,11 @@ RunOutcome runLbmPermeability(const CaseOptions& options, bool restart, const Su
     info("permeability " + formatNumber(result.permeability, 5) + " m^2 (" + formatNumber(milliDarcy(result.permeability), 5) +
          " mD), porosity " + formatNumber(result.porosity, 4) +
          ", Re " + formatNumber(result.reynolds, 3) + ", Mach " + formatNumber(result.lattice.mach, 3) + ", " +
-         formatNumber(result.lattice.mlups, 4) + " MLUPS, " + formatNumber(result.lattice.wallTime, 3) + " s");
+         formatNumber(result.lattice.mlups, 4) + " MLUPS, " + formatNumber(result.lattice.wallTime, 3) + " s" +
+         (result.conduction ? ", formation factor " + formatNumber(result.conduction->formationFactor, 5) + " (" +
+                                  std::to_string(result.conduction->iterations) + " CG iterations, " +
+                                  formatNumber(result.conduction->wallTime, 3) + " s)"
+                            : std::string()));
     return result.lattice.interrupted ? RunOutcome::Interrupted : RunOutcome::Finished;
 }
 

@@ -158,6 +158,11 @@ MemoryEstimate estimateLatticeMemory(std::array<int, 3> cells, double fluidFract
     // measured at 128^3 (one sphere, CLI and halfway, double and float), the estimate with this
     // item lies between 1 % below and 7 % above the peak resident size.
     e.add("set-up and program", 30e6 + 32 * nodes);
+    // The conduction solve (lbmDict conduction) runs after the LBM has released its populations,
+    // set-up tables and node index: conductionBytesPerFluidCell (80) per fluid cell of the sample,
+    // and while its neighbours are listed a 4-byte index per cell and per fluid cell, in place of
+    // the LBM's node index and below the 141 or more bytes per node of populations and set-up, so
+    // it does not raise the peak and adds no item (PreflightTest checks the margin).
     if (restart) e.add("checkpoint state", 19 * 8 * nodes);
     return e;
 }

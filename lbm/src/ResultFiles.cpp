@@ -44,7 +44,18 @@ Json permeabilityJson(const PermeabilityResult& r, const LbmSettings& s)
     }
     j["sides"] = sidesNames.name(s.wallSides);
     j["flowDirection"] = axisNames.name(s.solver.flowAxis);
-    j["tortuosity"] = r.lattice.tortuosity;
+    j["tortuosity"] = r.lattice.tortuosity; // hydraulic: <|u|> / <u_flow>
+    if (r.conduction) {
+        const ConductionResult& c = *r.conduction;
+        // null where no face-connected path conducts along the flow (F infinite).
+        const bool conducts = std::isfinite(c.formationFactor);
+        j["formationFactor"] = conducts ? Json(c.formationFactor) : Json(nullptr);
+        j["electricalTortuosity"] = conducts ? Json(c.electricalTortuosity) : Json(nullptr);
+        if (c.archieExponent) j["archieExponent"] = *c.archieExponent;
+        else j["archieExponent"] = nullptr;
+        j["conductionIterations"] = c.iterations;
+        j["conductionConverged"] = c.converged;
+    }
     j["Re"] = r.reynolds;
     j["Mach"] = r.lattice.mach;
     j["latticePermeability"] = r.lattice.latticePermeability;

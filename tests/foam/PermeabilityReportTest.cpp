@@ -239,6 +239,36 @@ TEST(PermeabilityReport, ReportShowsMissingAndUnconvergedAndChecksFail)
     EXPECT_TRUE(fs::is_regular_file(s.outputDir / "report.md"));
 }
 
+TEST(PermeabilityReport, FormationFactorIsShownWhereARunHasOne)
+{
+    TempDir t;
+    writeLbmRun(t.path() / "lbm-16", 16, 1.02e-9, true, 0.5);
+    writeLbmRun(t.path() / "lbm-24", 24, 1.01e-9, true, 1.5);
+    const fs::path withF = t.path() / "lbm-24" / "postProcessing" / "lbmPermeability" / "permeability.json";
+    Json j24 = readJson(withF);
+    j24["formationFactor"] = 3.2125;
+    writeJson(withF, j24);
+    writeTextFile(t.path() / "system" / "reportDict",
+                  "results ( \"lbm-*/postProcessing/lbmPermeability/permeability.json\" );\nplots false;\n");
+    const ReportSettings s = readReportSettings(Dictionary::readFile(t.path() / "system" / "reportDict"), t.path());
+    const auto rows = collectRows(s);
+    ASSERT_EQ(rows.size(), 2u);
+    EXPECT_FALSE(rows[0].formationFactor.has_value());
+    EXPECT_DOUBLE_EQ(*rows[1].formationFactor, 3.2125);
+    const Json j = writePermeabilityReport(s);
+    const std::string md = readTextFile(s.outputDir / "report.md");
+    EXPECT_NE(md.find("| porosity | F |"), std::string::npos) << md;
+    EXPECT_NE(md.find("| 3.2125 |"), std::string::npos) << md;
+    EXPECT_FALSE(j["cases"][0].contains("formationFactor"));
+    EXPECT_DOUBLE_EQ(j["cases"][1]["formationFactor"].get<double>(), 3.2125);
+
+    // Without a formation factor anywhere the table keeps its columns.
+    j24.erase("formationFactor");
+    writeJson(withF, j24);
+    writePermeabilityReport(s);
+    EXPECT_EQ(readTextFile(s.outputDir / "report.md").find("| F |"), std::string::npos);
+}
+
 TEST(PermeabilityReport, BadReportDictNamesTheKey)
 {
     TempDir t;

@@ -170,6 +170,14 @@ TEST(Preflight, MemoryEstimateCountsNodesLinksAndMasks)
     EXPECT_EQ(gridCells({1e-3, 5e-4, 1e-3}, 16), (std::array<int, 3>{16, 8, 16}));
 }
 
+TEST(Preflight, ConductionAfterTheFlowStaysBelowThePopulationsPeak)
+{
+    // The conduction solve follows the LBM on the same sample; what it holds per fluid cell (its
+    // vectors and neighbours, and the 4-byte cell of each node while they are listed; its index per
+    // cell takes the place of the LBM's) must stay below the LBM's float populations and set-up.
+    EXPECT_LT(conductionBytesPerFluidCell + 4, populationBytesPerNode(Precision::Float) + 32);
+}
+
 TEST(Preflight, LatticeTooLargeIsRefusedBeforeAllocating)
 {
     // resolution 1280 on a 1 mm box ended in std::bad_alloc after allocating (or a silent kill).

@@ -40,6 +40,8 @@ struct LbmSettings {
     double reynolds = 0.01;      ///< target pore Reynolds number that sets the forcing
     std::optional<double> latticeForce; ///< forcing given directly (lattice units)
     bool writeFields = true;
+    /// After the flow, the conduction solve for the formation factor (Conduction.hpp).
+    bool conduction = true;
     /// Pressure drive: each empty buffer's length as a fraction of the sample's length along the
     /// flow (solver.buffer is set from it, in cells, when the grid is known); ignored by bodyForce.
     double buffer = 0.25;

@@ -7,6 +7,7 @@
 #include "packfoam/core/AppArgs.hpp"
 #include "packfoam/core/Json.hpp"
 #include "packfoam/core/Packing.hpp"
+#include "packfoam/lbm/Conduction.hpp"
 #include "packfoam/lbm/LbmSettings.hpp"
 #include "packfoam/lbm/Solver.hpp"
 
@@ -27,9 +28,13 @@ struct PermeabilityResult {
     double physDx = 0;
     std::array<int, 3> cells{0, 0, 0};
     LatticeSolution lattice;
+    /// The formation factor's solve on the same sample (lbmDict conduction); nullopt when off,
+    /// when the pore space does not percolate or when the run was interrupted.
+    std::optional<ConductionResult> conduction;
 };
 
-/// Voxelises and solves; k = 0 with a note when no fluid path crosses the box.
+/// Voxelises and solves the flow, then (lbmDict conduction) the conduction problem on the same
+/// lattice; k = 0 with a note when no fluid path crosses the box.
 PermeabilityResult computePermeability(const Packing& packing, const LbmSettings& settings);
 
 /// Solves on a voxel image (no spheres, so halfway bounce-back on its staircase walls).

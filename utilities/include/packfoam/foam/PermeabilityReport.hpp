@@ -75,6 +75,7 @@ struct ReportRow {
     std::optional<double> wallTime;   ///< [s]
     std::optional<double> permeability; ///< [m^2]
     std::optional<double> porosity;
+    std::optional<double> formationFactor; ///< lbmPermeability's conduction solve, where it ran
     std::optional<ReferenceValue> reference; ///< the row's own or the report's reference
     std::string note;
 
