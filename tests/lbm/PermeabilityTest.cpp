@@ -1,6 +1,6 @@
 // Tests of lbm/src/Permeability.cpp: lbmDict keys and their errors, the non-percolating case
-// (k = 0 with the reason), the app's files: permeability.json and fields.vti, nothing written
-// when the run fails, voxel-image input, and a run stopped by SIGINT that -restart continues.
+// (k = 0 with the reason), the conduction solve after the flow, the app's files: permeability.json
+// and fields.vti, nothing written when the run fails, voxel-image input, and a run stopped by SIGINT that -restart continues.
 #include "packfoam/lbm/Permeability.hpp"
 
 #include "packfoam/core/AtomicFile.hpp"
@@ -16,6 +16,7 @@
 #include "LbmDictSupport.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -124,6 +125,7 @@ TEST(Permeability, AppWritesResultAndFields)
     EXPECT_LT(j["Re"].get<double>(), 0.1);
     EXPECT_LT(j["Mach"].get<double>(), 0.01);
     EXPECT_GE(j["tortuosity"].get<double>(), 1.0);
+    EXPECT_GT(j["formationFactor"].get<double>(), 1.0);
     EXPECT_TRUE(fs::exists(dir / "postProcessing" / "lbmPermeability" / "fields.vti"));
     fs::remove_all(dir);
 }
@@ -139,6 +141,48 @@ TEST(Permeability, FailedRunWritesNothing)
     EXPECT_THROW(runLbmPermeability(options), NumericalError);
     EXPECT_TRUE(readJson(result).contains("previous"));
     fs::remove_all(dir);
+}
+
+TEST(LbmSettings, ConductionIsOnUnlessSwitchedOff)
+{
+    EXPECT_TRUE(readLbmSettings(dict("")).conduction);
+    EXPECT_FALSE(readLbmSettings(dict("conduction false;")).conduction);
+    const std::string e = errorOf("resolution 12;\nconduction maybe;");
+    EXPECT_NE(e.find("lbmDict:2"), std::string::npos) << e;
+    EXPECT_NE(e.find("conduction"), std::string::npos) << e;
+}
+
+TEST(Permeability, ConductionGivesTheFormationFactorOfTheSameSample)
+{
+    // After the flow, the conduction solve on the run's own lattice: periodic along the flow with
+    // the body force, between Dirichlet planes with empty buffers; off with conduction false.
+    Packing p;
+    p.box.length = {1, 1, 1};
+    p.box.periodic = {true, true, true};
+    p.spheres.push_back({{0.5, 0.5, 0.5}, 0.35});
+    for (const char* text : {"resolution 12; sides periodic; drive bodyForce; tolerance 1e-5;",
+                             "resolution 12; sides periodic; buffers empty; tolerance 1e-5;"}) {
+        LbmSettings s = readLbmSettings(dict(text));
+        s.solver.progress = false;
+        const PermeabilityResult r = computePermeability(p, s);
+        ASSERT_TRUE(r.conduction.has_value()) << text;
+        const ConductionResult& c = *r.conduction;
+        EXPECT_TRUE(c.converged);
+        EXPECT_DOUBLE_EQ(c.porosity, r.porosity);
+        EXPECT_GT(c.formationFactor, 1 / r.porosity) << text;
+        EXPECT_LT(c.formationFactor, 2 / r.porosity) << text;
+        const Json j = permeabilityJson(r, s);
+        EXPECT_DOUBLE_EQ(j["formationFactor"].get<double>(), c.formationFactor);
+        EXPECT_NEAR(j["electricalTortuosity"].get<double>(), std::sqrt(c.formationFactor * r.porosity), 1e-12);
+        EXPECT_NEAR(j["archieExponent"].get<double>(), -std::log(c.formationFactor) / std::log(r.porosity), 1e-12);
+        EXPECT_GT(j["conductionIterations"].get<long>(), 0);
+        EXPECT_TRUE(j["conductionConverged"].get<bool>());
+    }
+    LbmSettings off = readLbmSettings(dict("resolution 12; sides periodic; drive bodyForce; tolerance 1e-5; conduction false;"));
+    off.solver.progress = false;
+    const PermeabilityResult r = computePermeability(p, off);
+    EXPECT_FALSE(r.conduction.has_value());
+    EXPECT_FALSE(permeabilityJson(r, off).contains("formationFactor"));
 }
 
 TEST(LbmSettings, DefaultsFollowTheDesign)
