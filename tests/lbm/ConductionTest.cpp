@@ -92,6 +92,21 @@ TEST(Conduction, BlockedSampleHasNoConductivity)
     }
 }
 
+TEST(Conduction, CellsJoinedOnlyAtAnEdgeConductNothing)
+{
+    // D3Q19 links join (0,0,0) and (1,0,1), so the flow percolates; no face does, so no current.
+    for (bool periodicFlow : {true, false}) {
+        auto g = LatticeGeometry::empty({2, 1, 2}, {false, false, periodicFlow});
+        std::fill(g.solid.begin(), g.solid.end(), std::uint8_t{1});
+        g.solid[g.index(0, 0, 0)] = 0;
+        g.solid[g.index(1, 0, 1)] = 0;
+        EXPECT_FALSE(findPercolationFailure(g, 2).has_value());
+        const ConductionResult r = conduction(g, 2);
+        EXPECT_TRUE(std::isinf(r.formationFactor)) << periodicFlow;
+        EXPECT_FALSE(r.archieExponent.has_value());
+    }
+}
+
 TEST(Conduction, SameSampleAlongEachAxisGivesTheSameFormationFactor)
 {
     // A sphere cell solved along z, and the same cell shifted so that the sphere is off centre,
