@@ -161,7 +161,7 @@ namespace {
 std::vector<std::int32_t> faceNeighbours(const LatticeGeometry& g, int flowAxis)
 {
     const std::size_t cells = g.cellCount();
-    std::vector<std::int32_t> nodeOfCell(cells, -1);
+    std::vector<std::int32_t> nodeOfCell(cells, closedFace); // solid cells stay closedFace
     std::vector<std::int32_t> cellOfNode;
     cellOfNode.reserve(g.fluidCount());
     for (std::size_t c = 0; c < cells; ++c)
@@ -176,16 +176,17 @@ std::vector<std::int32_t> faceNeighbours(const LatticeGeometry& g, int flowAxis)
         const auto x = g.coordinates(static_cast<std::size_t>(cellOfNode[static_cast<std::size_t>(n)]));
         for (int a = 0; a < 3; ++a)
             for (int side = 0; side < 2; ++side) {
+                std::int32_t& m = neighbours[static_cast<std::size_t>(6 * n + 2 * a + side)];
                 std::array<int, 3> y = x;
                 y[a] += side == 0 ? -1 : 1;
-                std::int32_t m = closedFace;
                 if (y[a] < 0 || y[a] >= g.cells[a]) {
-                    if (g.periodic[a]) y[a] = (y[a] + g.cells[a]) % g.cells[a];
-                    else m = a == flowAxis ? planeFace : closedFace;
+                    if (!g.periodic[a]) {
+                        m = a == flowAxis ? planeFace : closedFace;
+                        continue;
+                    }
+                    y[a] = (y[a] + g.cells[a]) % g.cells[a];
                 }
-                if (y[a] >= 0 && y[a] < g.cells[a]) m = nodeOfCell[g.index(y[0], y[1], y[2])];
-                if (m < 0 && m != planeFace) m = closedFace;
-                neighbours[static_cast<std::size_t>(6 * n + 2 * a + side)] = m;
+                m = nodeOfCell[g.index(y[0], y[1], y[2])]; // closedFace (-1) for a solid cell
             }
     }
     return neighbours;
