@@ -18,7 +18,7 @@ using namespace packfoam::lbm;
 
 namespace {
 
-ConductionResult conduction(const LatticeGeometry& g, int flowAxis, double tolerance = 1e-10)
+ConductionResult conduction(const LatticeGeometry& g, int flowAxis, double tolerance = ConductionSettings{}.tolerance)
 {
     ConductionSettings s;
     s.flowAxis = flowAxis;
@@ -128,10 +128,13 @@ TEST(Conduction, SameSampleAlongEachAxisGivesTheSameFormationFactor)
 
 TEST(Conduction, FormationFactorIsSettledAtTheDefaultTolerance)
 {
-    const auto g = sphereCell(0.45, 24);
-    const double loose = conduction(g, 2, ConductionSettings{}.tolerance).formationFactor;
-    const double tight = conduction(g, 2, 1e-13).formationFactor;
-    EXPECT_NEAR(loose / tight, 1, 1e-7);
+    for (bool periodicFlow : {true, false}) {
+        auto g = sphereCell(0.45, 24);
+        g.periodic[2] = periodicFlow;
+        const double loose = conduction(g, 2, ConductionSettings{}.tolerance).formationFactor;
+        const double tight = conduction(g, 2, 1e-13).formationFactor;
+        EXPECT_NEAR(loose / tight, 1, 1e-7) << periodicFlow;
+    }
 }
 
 TEST(Conduction, SphereRowLiesWithinTheLatticeWienerBounds)

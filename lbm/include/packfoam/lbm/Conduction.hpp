@@ -12,8 +12,10 @@ namespace packfoam::lbm {
 
 struct ConductionSettings {
     int flowAxis = 2;              ///< 0 x, 1 y, 2 z: the axis of the applied gradient
-    /// Conjugate gradients stop when |b - A psi| / |b| is below this (gives F to about 1e-8).
-    double tolerance = 1e-10;
+    /// Conjugate gradients stop when |b - A psi| / |b| is below this. F converges faster than the
+    /// residual (periodic: it is the solution's energy, quadratic in its error): at 1e-8 it is
+    /// settled to 1e-10 (the sphere array at 48^3, periodic and walled; 128^3 periodic).
+    double tolerance = 1e-8;
     /// Iteration cap; nullopt = 20 times the cell count along the longest axis, plus 1000.
     std::optional<long> maxIterations;
 };
