@@ -12,6 +12,7 @@
 #include "FoamTestSupport.hpp"
 #include "TestSupport.hpp"
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
@@ -48,13 +49,13 @@ TEST(SimpleCubicFoam, ConvergesToZickHomskyFromAbove)
                   << j["wallTime"] << " s, k error " << formatNumber(100 * err.back(), 3) << " %\n";
         fs::remove_all(dir);
     }
-    // Castellated + snapped meshes over-predict k (+11.6 % at 16 and +2.4 % at 32 cells, second
-    // order; docs/openfoam.md, "OpenFOAM v1912 as packaged by Debian"). The bound of 3 % at 32
-    // leaves a margin over the 2.4-2.7 % measured.
+    // Castellated + snapped meshes with the default two prism layers over-predict k (+4.3 % at 16,
+    // +2.4 % at 24, +1.5 % at 32 cells; docs/validation.md, "Prism layers"). The bound of 2 % at
+    // 32 leaves a margin over the 1.47 % measured (without layers: 2.7 %).
     for (std::size_t i = 0; i < err.size(); ++i) EXPECT_GT(err[i], 0) << "background " << backgrounds[i];
     EXPECT_GT(err[0], err[1]);
     EXPECT_GT(err[1], err[2]);
-    EXPECT_LT(err[2], 0.03);
+    EXPECT_LT(err[2], 0.02);
     const auto r = richardson(k[2], k[1], k[0], 1.0 / 32, 1.0 / 24, 1.0 / 16);
     ASSERT_TRUE(r.has_value());
     const Richardson& g = *r;
@@ -65,6 +66,37 @@ TEST(SimpleCubicFoam, ConvergesToZickHomskyFromAbove)
     EXPECT_GT(g.order, 1.0);
     EXPECT_LT(g.order, 3.5);
     EXPECT_LT(std::abs(g.extrapolated / kExact - 1), err[2]);
+}
+
+TEST(SimpleCubicFoam, PrismLayersHalveTheSnappedMeshError)
+{
+    if (!openFoamAvailable())
+        GTEST_SKIP() << "OpenFOAM's blockMesh/snappyHexMesh/checkMesh/simpleFoam are not on PATH; " << openFoamInstallHint;
+    // Background 16 (6 cells per radius): +11.6 % without layers, +4.3 % with two (measured).
+    const double c = 0.216, L = 1e-3;
+    const double a = test::simpleCubicRadius(c, L);
+    const double kExact = 0.13824 * a * a; // Zick & Homsy (1982), Table 2
+    const Packing p = test::simpleCubicCell(c, true, L);
+    std::array<double, 2> err{};
+    for (int layers : {0, 2}) {
+        const fs::path dir = test::freshDir("sc-layers-" + std::to_string(layers));
+        const auto s = readPoreMeshSettings(Dictionary::parse(
+            "flowDirection z; sides symmetry; background 16; surfaceLevel (0 0); layers " + std::to_string(layers) + ";",
+            "poreMeshDict"));
+        writePoreMeshCase(dir, p, s, defaultTemplateDir());
+        const Json mesh = runPoreMeshing(dir);
+        if (layers > 0) EXPECT_GT(mesh["layersMean"].get<double>(), 0.9 * layers); // grown on the whole sphere
+        else EXPECT_FALSE(mesh.contains("layersMean"));
+        runSimpleFoam(dir, 1);
+        const Json j = computeFoamPermeability(dir);
+        EXPECT_TRUE(j["converged"].get<bool>());
+        EXPECT_EQ(j["layers"].get<int>(), layers);
+        err[layers / 2] = j["permeability"].get<double>() / kExact - 1;
+        std::cout << "layers " << layers << ": " << j["cells"] << " cells, k error " << formatNumber(100 * err[layers / 2], 3) << " %\n";
+        fs::remove_all(dir);
+    }
+    EXPECT_GT(err[1], 0);
+    EXPECT_LT(err[1], 0.5 * err[0]);
 }
 
 TEST(SimpleCubicFoam, DenseArrayWithinTwoPercentWithOneSurfaceLevel)

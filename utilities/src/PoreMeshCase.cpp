@@ -64,24 +64,27 @@ void warnAboutContacts(const PoreMeshSettings& s)
                 "(1 % shrink raised k by about 5 %, 1 % grow lowered it by about 4 %).");
 }
 
-/// Snapped meshes read k high by about 4 (h/r)^2, h the cell at the sphere surfaces (the simple
-/// cubic cell: +11.6 % at r/h = 6, +2.7 % at 12; docs/validation.md). Says so before the user
-/// spends the run, and records the resolution in `extra`.
+/// Snapped meshes read k high by about C (h/r)^2, h the cell at the sphere surfaces: C = 4
+/// without prism layers, 2 with them (the simple cubic cell: +11.6 % / +4.3 % at r/h = 6,
+/// +2.7 % / +1.5 % at 12; docs/validation.md, "Prism layers"). Says so before the user spends
+/// the run, and records the resolution in `extra`.
 void warnAboutResolution(double rMin, const PoreMeshSettings& s, Json& extra)
 {
     const double dx = 1.0 / s.background;
     extra["minRadiusPerCell"] = rMin / (dx / std::pow(2.0, s.surfaceLevel[1]));
     const double perCell = rMin / (dx / std::pow(2.0, s.surfaceLevel[0]));
-    const double expectedExcess = 4 / (perCell * perCell);
+    const double coefficient = s.layers > 0 ? 2 : 4;
+    const double expectedExcess = coefficient / (perCell * perCell);
     extra["surfaceCellsPerMinRadius"] = perCell;
     // The entry to raise: surfaceLevel where given, else background.
     const std::string at = s.where(s.places.count("surfaceLevel") ? "surfaceLevel" : "background");
     if (perCell < 12)
         warning(at + ": the smallest sphere is " + formatNumber(perCell, 3) + " surface cells in radius (background " +
                 std::to_string(s.background) + ", surfaceLevel (" + std::to_string(s.surfaceLevel[0]) + " " +
-                std::to_string(s.surfaceLevel[1]) + ")); snapped meshes read k about 4 (h/r)^2 = " +
-                formatNumber(100 * expectedExcess, 2) + " % high at that resolution. About 12 cells per radius give "
-                "2-3 %: raise surfaceLevel by one (about 4-6x the cells) or background.");
+                std::to_string(s.surfaceLevel[1]) + ")); snapped meshes " + (s.layers > 0 ? "with prism layers" : "without layers") +
+                " read k about " + formatNumber(coefficient) + " (h/r)^2 = " + formatNumber(100 * expectedExcess, 2) +
+                " % high at that resolution (on dense packs the fluid lost at the contacts pulls the other way). "
+                "About 12 cells per radius give 1-2 %: raise surfaceLevel by one (about 4-6x the cells) or background.");
 }
 
 /// The effective packing in units of the longest box edge.
