@@ -11,6 +11,9 @@
 #include <limits>
 #include <sstream>
 
+
+
+
 namespace packfoam {
 
 namespace {
@@ -26,7 +29,8 @@ void requireCoeff(bool ok, const char* key, double value, const char* allowed, c
 }
 
 /// A grid over the laid-out region holding the compacted spheres, binned by centre into cells
-/// at least one diameter of the largest sphere wide, as singly linked lists. For each axis it
+/// at least one diameter of the largest sphere wide, as singly linked lists of copies of the
+/// spheres (see Node). For each axis it
 /// keeps the highest occupied layer of every column of cells along that axis, so that a
 /// search down a column starts at the top of what is there instead of walking through the
 /// empty cells between a laid-out sphere and the compacted ones: that walk grows with the box
@@ -49,7 +53,7 @@ public:
         for (int k = 0; k < 3; ++k)
             width_[k] = extent[k] / count_[k];
         head_.assign(static_cast<std::size_t>(count_[0]) * count_[1] * count_[2], -1);
-        next_.assign(spheres, -1);
+        node_.resize(spheres);
         for (int k = 0; k < 3; ++k)
             top_[k].assign(static_cast<std::size_t>(count_[(k + 1) % 3]) * count_[(k + 2) % 3], -1);
     }
@@ -65,11 +69,12 @@ public:
     {
         return (static_cast<std::size_t>(cz) * count_[1] + cy) * count_[0] + cx;
     }
-    void insert(std::int32_t i, const Vec3& centre)
+    void insert(std::int32_t i, const Sphere& sphere)
     {
+        const Vec3& centre = sphere.centre;
         const std::array<int, 3> q{coordinate(centre.x, 0), coordinate(centre.y, 1), coordinate(centre.z, 2)};
         const std::size_t c = cell(q[0], q[1], q[2]);
-        next_[i] = head_[c];
+        node_[i] = {sphere, head_[c]};
         head_[c] = i;
         for (int k = 0; k < 3; ++k) {
             int& top = top_[k][column(k, q[(k + 1) % 3], q[(k + 2) % 3])];
@@ -87,8 +92,8 @@ public:
         for (int z = a[2]; z <= b[2]; ++z)
             for (int y = a[1]; y <= b[1]; ++y)
                 for (int x = a[0]; x <= b[0]; ++x)
-                    for (std::int32_t i = head_[cell(x, y, z)]; i >= 0; i = next_[i])
-                        visit(i);
+                    for (std::int32_t i = head_[cell(x, y, z)]; i >= 0; i = node_[i].next)
+                        visit(node_[i].sphere);
     }
     /// Cell layers of axis k, from the one holding `from` down to 0, until `stop(top)` says
     /// that no sphere of a layer whose centres lie below `top` can matter.
@@ -114,8 +119,8 @@ public:
             for (int z = a[2]; z <= b[2]; ++z)
                 for (int y = a[1]; y <= b[1]; ++y)
                     for (int x = a[0]; x <= b[0]; ++x)
-                        for (std::int32_t i = head_[cell(x, y, z)]; i >= 0; i = next_[i])
-                            visit(i);
+                        for (std::int32_t i = head_[cell(x, y, z)]; i >= 0; i = node_[i].next)
+                            visit(node_[i].sphere);
         }
     }
 
@@ -130,7 +135,13 @@ private:
     std::array<int, 3> count_{1, 1, 1};
     Vec3 width_;
     std::vector<std::int32_t> head_;
-    std::vector<std::int32_t> next_;
+    /// A compacted sphere with the next of its cell beside it, so that walking a cell reads
+    /// one place in memory per sphere.
+    struct Node {
+        Sphere sphere;
+        std::int32_t next = -1;
+    };
+    std::vector<Node> node_;
     std::array<std::vector<int>, 3> top_; ///< per axis: highest occupied layer of each column
 };
 
@@ -227,6 +238,18 @@ namespace {
 /// compacted. Candidates are gathered once for a region reaching `reach` below the sphere; a
 /// plane found inside it is exact (every sphere that can set a higher plane is a candidate),
 /// otherwise the column below is searched. Leaving the region re-gathers.
+///
+/// The moves are the paper's, but the planes are recomputed only where a move can change
+/// them, so the packing is the one recomputing them after every move gives (the test suite
+/// compares the two). A move along axis w leaves the plane of w as it was: the spheres that
+/// overlap the moving one on the other two axes lie wholly below or wholly above it on w, and
+/// it moves by less than its gap. The planes of the other two axes change only when a sphere
+/// starts or stops overlapping it on w. Among the candidates that happens when its lowest
+/// point passes below the highest candidate top still under it, or its highest point reaches
+/// the highest candidate bottom under it (`enter_`, `leave_`), and a plane from the
+/// candidates is exact whatever lies outside them (every sphere able to set it is one). A
+/// plane from the column search follows the footprint, so it is searched again after a move
+/// along another axis.
 class Compaction {
 public:
     Compaction(std::vector<Sphere>& spheres, const Box& box, const CompactFilterCoeffs& coeffs)
@@ -241,9 +264,12 @@ public:
     {
         Sphere& me = s_[m];
         gather(me);
+        updatePlanes(me);
         int moves = 0;
         for (;;) {
-            const Vec3 gap = gaps(me);
+            Vec3 gap;
+            for (int a = 0; a < 3; ++a)
+                gap[a] = std::max(0.0, (me.centre[a] - me.radius) - plane_[a]);
             int w = 0;
             if (gap.y > gap[w])
                 w = 1;
@@ -255,10 +281,19 @@ public:
                 throwNotCompacted(m, me, gap, coeffs_);
             me.centre[w] -= gap[w] / 3;
             ++moves;
-            if (me.centre[w] - me.radius < regionLo_[w])
+            const double lo = me.centre[w] - me.radius, hi = me.centre[w] + me.radius;
+            if (lo < regionLo_[w]) {
                 gather(me);
+                updatePlanes(me, w);
+            } else if (lo < enter_[w] || hi <= leave_[w]) {
+                updatePlanes(me, w);
+            } else {
+                for (int a = 0; a < 3; ++a)
+                    if (a != w && fromColumn_[a])
+                        searchAgain(a, me);
+            }
         }
-        grid_.insert(static_cast<std::int32_t>(m), me.centre);
+        grid_.insert(static_cast<std::int32_t>(m), me);
         return moves;
     }
 
@@ -295,8 +330,7 @@ private:
             lo[k] = regionLo_[k] - rMax_;
             hi[k] = me.centre[k] + r + rMax_;
         }
-        grid_.forEachIn(lo, hi, [&](std::int32_t i) {
-            const Sphere& o = s_[i];
+        grid_.forEachIn(lo, hi, [&](const Sphere& o) {
             for (int k = 0; k < 3; ++k)
                 if (!(o.centre[k] + o.radius > regionLo_[k] && o.centre[k] - o.radius < me.centre[k] + r))
                     return;
@@ -308,42 +342,72 @@ private:
         });
     }
 
-    /// Gap of each axis from the sphere's lowest point down to its plane.
-    Vec3 gaps(const Sphere& me) const
+    /// The planes from the candidates and the column below, and the thresholds of the next
+    /// change among the candidates; the plane of axis `moved`, along which the sphere has
+    /// just moved, is the one it had.
+    void updatePlanes(const Sphere& me, int moved = -1)
     {
         const double r = me.radius;
         const Vec3 lo{me.centre.x - r, me.centre.y - r, me.centre.z - r};
         const Vec3 hi{me.centre.x + r, me.centre.y + r, me.centre.z + r};
-        Vec3 plane = candidatePlanes(me, lo, hi);
-        for (int a = 0; a < 3; ++a)
-            if (plane[a] < regionLo_[a])
-                searchColumnBelow(a, me, lo, hi, plane[a]);
-        Vec3 gap;
-        for (int a = 0; a < 3; ++a)
-            gap[a] = std::max(0.0, lo[a] - plane[a]);
-        return gap;
+        scanCandidates(me, lo, hi);
+        for (int a = 0; a < 3; ++a) {
+            fromColumn_[a] = candidatePlane_[a] < regionLo_[a];
+            if (a == moved)
+                continue;
+            plane_[a] = candidatePlane_[a];
+            if (fromColumn_[a])
+                searchColumnBelow(a, me, lo, hi, plane_[a]);
+        }
+    }
+
+    /// The plane of axis a from the column below, for the sphere where it is now.
+    void searchAgain(int a, const Sphere& me)
+    {
+        const double r = me.radius;
+        const Vec3 lo{me.centre.x - r, me.centre.y - r, me.centre.z - r};
+        const Vec3 hi{me.centre.x + r, me.centre.y + r, me.centre.z + r};
+        plane_[a] = candidatePlane_[a];
+        searchColumnBelow(a, me, lo, hi, plane_[a]);
     }
 
     /// The planes over the candidates: for each axis the highest top of a candidate that
-    /// overlaps the sphere on the other two axes and lies below it (0: the box face).
-    /// Branch-free so that the compiler vectorises it.
-    Vec3 candidatePlanes(const Sphere& me, const Vec3& lo, const Vec3& hi) const
+    /// overlaps the sphere on the other two axes and lies below it (0: the box face). With
+    /// them, per axis, the highest candidate top at or below the sphere's lowest point and
+    /// the highest candidate bottom below its highest point, over the candidates not wholly
+    /// above it on another axis. Branch-free so that the compiler
+    /// vectorises it.
+    void scanCandidates(const Sphere& me, const Vec3& lo, const Vec3& hi)
     {
+        constexpr double none = -std::numeric_limits<double>::infinity();
         double px = 0, py = 0, pz = 0;
+        double ex = none, ey = none, ez = none, lx = none, ly = none, lz = none;
         const std::size_t nc = cLo_[0].size();
-        const double *lx = cLo_[0].data(), *ly = cLo_[1].data(), *lz = cLo_[2].data();
-        const double *hx = cHi_[0].data(), *hy = cHi_[1].data(), *hz = cHi_[2].data();
+        const double *bx = cLo_[0].data(), *by = cLo_[1].data(), *bz = cLo_[2].data();
+        const double *tx = cHi_[0].data(), *ty = cHi_[1].data(), *tz = cHi_[2].data();
         const double *mx = cMid_[0].data(), *my = cMid_[1].data(), *mz = cMid_[2].data();
-#pragma omp simd reduction(max : px, py, pz)
+#pragma omp simd reduction(max : px, py, pz, ex, ey, ez, lx, ly, lz)
         for (std::size_t q = 0; q < nc; ++q) {
-            const bool ox = hx[q] > lo.x && lx[q] < hi.x;
-            const bool oy = hy[q] > lo.y && ly[q] < hi.y;
-            const bool oz = hz[q] > lo.z && lz[q] < hi.z;
-            px = std::max(px, (oy && oz && mx[q] < me.centre.x) ? hx[q] : 0.0);
-            py = std::max(py, (ox && oz && my[q] < me.centre.y) ? hy[q] : 0.0);
-            pz = std::max(pz, (ox && oy && mz[q] < me.centre.z) ? hz[q] : 0.0);
+            const bool ox = tx[q] > lo.x && bx[q] < hi.x;
+            const bool oy = ty[q] > lo.y && by[q] < hi.y;
+            const bool oz = tz[q] > lo.z && bz[q] < hi.z;
+            px = std::max(px, (oy && oz && mx[q] < me.centre.x) ? tx[q] : 0.0);
+            py = std::max(py, (ox && oz && my[q] < me.centre.y) ? ty[q] : 0.0);
+            pz = std::max(pz, (ox && oy && mz[q] < me.centre.z) ? tz[q] : 0.0);
+            // A candidate wholly above the sphere on another axis stays so, and can then set
+            // no plane of either other axis: its crossings on this one do not count.
+            const bool ax = bx[q] >= hi.x, ay = by[q] >= hi.y, az = bz[q] >= hi.z;
+            const bool cx = !(ay || az), cy = !(ax || az), cz = !(ax || ay);
+            ex = std::max(ex, (cx && tx[q] <= lo.x) ? tx[q] : none);
+            ey = std::max(ey, (cy && ty[q] <= lo.y) ? ty[q] : none);
+            ez = std::max(ez, (cz && tz[q] <= lo.z) ? tz[q] : none);
+            lx = std::max(lx, (cx && bx[q] < hi.x) ? bx[q] : none);
+            ly = std::max(ly, (cy && by[q] < hi.y) ? by[q] : none);
+            lz = std::max(lz, (cz && bz[q] < hi.z) ? bz[q] : none);
         }
-        return {px, py, pz};
+        candidatePlane_ = {px, py, pz};
+        enter_ = {ex, ey, ez};
+        leave_ = {lx, ly, lz};
     }
 
     /// Nothing within reach on axis a: the plane from the column of cells below the sphere.
@@ -357,8 +421,7 @@ private:
         qhi[c] += rMax_;
         grid_.forEachBelow(
             a, std::min(me.centre[a], regionLo_[a] + rMax_), qlo, qhi,
-            [&](std::int32_t i) {
-                const Sphere& o = s_[i];
+            [&](const Sphere& o) {
                 if (o.centre[b] + o.radius > lo[b] && o.centre[b] - o.radius < hi[b] &&
                     o.centre[c] + o.radius > lo[c] && o.centre[c] - o.radius < hi[c] &&
                     o.centre[a] < me.centre[a])
@@ -375,6 +438,10 @@ private:
     Vec3 regionLo_;
     /// Candidates as structure-of-arrays: lowest point, highest point and centre per axis.
     std::array<std::vector<double>, 3> cLo_, cHi_, cMid_;
+    Vec3 candidatePlane_; ///< per axis: the plane over the candidates alone
+    Vec3 plane_;          ///< per axis: the plane for the sphere where it is now
+    std::array<bool, 3> fromColumn_{}; ///< per axis: plane_ came from the column search
+    Vec3 enter_, leave_;  ///< per axis: see scanCandidates
 };
 
 } // namespace

@@ -1,5 +1,6 @@
 // Tests of the paper's Algorithms 1-2 (compactPacking): no overlaps, containment, a plausible
-// fraction below pi/6, determinism for a seed and any thread count, and the errors of Algorithm 2 and bad input.
+// fraction below pi/6, the brute-force compaction to the last bit, determinism for a seed and
+// any thread count, and the errors of Algorithm 2 and bad input.
 #include "packfoam/generator/CompactFilter.hpp"
 
 #include "packfoam/core/Error.hpp"
@@ -8,8 +9,10 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <numbers>
 #include <string>
+#include <vector>
 
 namespace packfoam {
 namespace {
@@ -91,6 +94,70 @@ TEST(CompactPacking, SamePackingForAnyThreadCount)
         EXPECT_EQ(one.spheres[i].radius, two.spheres[i].radius);
     }
 }
+
+/// Algorithm 2 as docs/Design.md states it, with nothing cached: after every move the planes
+/// from every sphere compacted so far, a third of the largest gap until all are below rho.
+std::vector<Sphere> compactByBruteForce(std::vector<Sphere> s, const CompactFilterCoeffs& c)
+{
+    for (std::size_t m = 0; m < s.size(); ++m) {
+        Sphere& me = s[m];
+        for (;;) {
+            Vec3 gap;
+            for (int a = 0; a < 3; ++a) {
+                const int b = (a + 1) % 3, d = (a + 2) % 3;
+                double plane = 0;
+                for (std::size_t i = 0; i < m; ++i) {
+                    const Sphere& o = s[i];
+                    if (o.centre[b] + o.radius > me.centre[b] - me.radius &&
+                        o.centre[b] - o.radius < me.centre[b] + me.radius &&
+                        o.centre[d] + o.radius > me.centre[d] - me.radius &&
+                        o.centre[d] - o.radius < me.centre[d] + me.radius && o.centre[a] < me.centre[a])
+                        plane = std::max(plane, o.centre[a] + o.radius);
+                }
+                gap[a] = std::max(0.0, (me.centre[a] - me.radius) - plane);
+            }
+            int w = 0;
+            if (gap.y > gap[w])
+                w = 1;
+            if (gap.z > gap[w])
+                w = 2;
+            if (gap[w] < c.rho)
+                break;
+            me.centre[w] -= gap[w] / 3;
+        }
+    }
+    return s;
+}
+
+class CompactLayoutTest : public ::testing::TestWithParam<Case> {};
+
+TEST_P(CompactLayoutTest, IsTheBruteForceCompactionExactly)
+{
+    // The grid, the column search and the planes kept between moves are shortcuts: the
+    // packing must be the one recomputing every plane from every sphere after every move
+    // gives, to the last bit.
+    const Case c = GetParam();
+    const Box box{{2e-3, 1.6e-3, 1.8e-3}, c.periodic};
+    const RadiusSampler sample = [&](Rng& g) { return uniform(g, c.rMin, c.rMax); };
+    Rng layoutRng(11), compactRng(11);
+    const CompactResult laidOut = layOutSpheres(box, sample, 0.5 * (c.rMin + c.rMax), paperCoeffs(), layoutRng);
+    const CompactResult fast = compactLayout(box, sample, 0.5 * (c.rMin + c.rMax), paperCoeffs(), compactRng);
+    const std::vector<Sphere> reference = compactByBruteForce(laidOut.spheres, paperCoeffs());
+    ASSERT_GT(reference.size(), 1000u);
+    ASSERT_EQ(fast.spheres.size(), reference.size());
+    std::size_t moved = 0, differ = 0;
+    for (std::size_t i = 0; i < reference.size(); ++i) {
+        moved += !(reference[i].centre == laidOut.spheres[i].centre);
+        differ += !(fast.spheres[i].centre == reference[i].centre);
+    }
+    EXPECT_GT(moved, reference.size() / 2);
+    EXPECT_EQ(differ, 0u) << "of " << reference.size() << " spheres";
+}
+
+INSTANTIATE_TEST_SUITE_P(Laws, CompactLayoutTest,
+                         ::testing::Values(Case{{false, false, false}, 0.05e-3, 0.15e-3},
+                                           Case{{false, false, false}, 0.1e-3, 0.1e-3},
+                                           Case{{false, false, false}, 0.02e-3, 0.18e-3}));
 
 TEST(CompactPacking, TooFewIterationsIsANumericalErrorNamingTheSphere)
 {
