@@ -30,11 +30,11 @@ void requireCoeff(bool ok, const char* key, double value, const char* allowed, c
 
 /// A grid over the laid-out region holding the compacted spheres, binned by centre into cells
 /// at least one diameter of the largest sphere wide, as singly linked lists of copies of the
-/// spheres (see Node). For each axis it
-/// keeps the highest occupied layer of every column of cells along that axis, so that a
-/// search down a column starts at the top of what is there instead of walking through the
-/// empty cells between a laid-out sphere and the compacted ones: that walk grows with the box
-/// (18 layers a search for 10^6 spheres, 2.4 for 10^4) and made the cost per sphere grow.
+/// spheres (Node). For each axis it keeps the highest occupied layer of every column of cells
+/// along that axis, so that a search down a column starts at the top of what is there instead
+/// of walking through the empty cells between a laid-out sphere and the compacted ones: that
+/// walk grows with the box (18 layers a search for 10^6 spheres, 2.4 for 10^4) and made the
+/// cost per sphere grow.
 class CompactedGrid {
 public:
     CompactedGrid(const Vec3& extent, double rMax, std::size_t spheres) : rMax_(rMax)
@@ -254,7 +254,7 @@ class Compaction {
 public:
     Compaction(std::vector<Sphere>& spheres, const Box& box, const CompactFilterCoeffs& coeffs)
         : s_(spheres), coeffs_(coeffs), rMax_(largestRadius(spheres)),
-          grid_(extent(spheres, box), rMax_, spheres.size()), reach_(2 * rMax_ + coeffs.noise)
+          grid_(extent(spheres, box), rMax_, spheres.size()), reach_(rMax_)
     {
     }
 
@@ -434,6 +434,10 @@ private:
     const CompactFilterCoeffs& coeffs_;
     double rMax_;
     CompactedGrid grid_;
+    /// How far below the sphere the candidates are gathered [m]. Any reach gives the same
+    /// packing; a larger one means fewer gathers but more candidates crossing the sphere.
+    /// The largest radius was among the fastest measured (docs/benchmarks.md, 21 December
+    /// 2026); twice it plus the noise was slower.
     double reach_;
     Vec3 regionLo_;
     /// Candidates as structure-of-arrays: lowest point, highest point and centre per axis.
