@@ -11,9 +11,6 @@
 #include <limits>
 #include <sstream>
 
-
-
-
 namespace packfoam {
 
 namespace {
@@ -240,8 +237,8 @@ namespace {
 /// otherwise the column below is searched. Leaving the region re-gathers.
 ///
 /// The moves are the paper's, but the planes are recomputed only where a move can change
-/// them, so the packing is the one recomputing them after every move gives (the test suite
-/// compares the two). A move along axis w leaves the plane of w as it was: the spheres that
+/// them, so the packing is, bit for bit, the one that recomputing them after every move gives
+/// (tests/generator/CompactFilterTest.cpp compares the two). A move along axis w leaves the plane of w as it was: the spheres that
 /// overlap the moving one on the other two axes lie wholly below or wholly above it on w, and
 /// it moves by less than its gap. The planes of the other two axes change only when a sphere
 /// starts or stops overlapping it on w. Among the candidates that happens when its lowest
