@@ -9,6 +9,7 @@ add_library(packfoam_core
   src/Log.cpp
   src/Memory.cpp
   src/Packing.cpp
+  src/PoreClusters.cpp
   src/PoreSpaceMeasures.cpp
   src/Voxeliser.cpp
   src/StlReader.cpp

@@ -1,6 +1,7 @@
 // Lattice geometry, exact sphere-link cuts for interpolated bounce-back (Bouzidi, Firdaouss &
-// Lallemand 2001; Ginzburg & d'Humieres 2003), percolation check (breadth-first search over D3Q19 links) and the sparse
-// fluid-node lattice with the AA pattern's neighbour slots (Bailey et al. 2009).
+// Lallemand 2001; Ginzburg & d'Humieres 2003), the pore clusters through D3Q19 links
+// (core/PoreClusters) with the isolated ones made solid, and the sparse fluid-node lattice with
+// the AA pattern's neighbour slots (Bailey et al. 2009).
 #include "packfoam/lbm/Lattice.hpp"
 
 #include "packfoam/core/Error.hpp"
@@ -149,46 +150,46 @@ std::vector<WallCut> computeWallCuts(const Packing& packing, const LatticeGeomet
     return cuts;
 }
 
-std::optional<std::string> findPercolationFailure(const LatticeGeometry& g, int axis)
+PoreClusters findPoreClusters(const LatticeGeometry& g, int axis)
 {
-    const std::size_t n = g.cellCount();
-    if (g.fluidCount() == 0) return std::string("every cell is solid");
-    // Search from the fluid cells of the first plane without wrapping along `axis`.
-    LatticeGeometry open = g;
-    open.periodic[axis] = false;
-    std::vector<std::uint8_t> seen(n, 0);
-    std::vector<std::size_t> queue;
-    std::size_t inletCells = 0;
-    for (int k = 0; k < g.cells[2]; ++k)
-        for (int j = 0; j < g.cells[1]; ++j)
-            for (int i = 0; i < g.cells[0]; ++i) {
-                const std::array<int, 3> p{i, j, k};
-                if (p[axis] != 0) continue;
-                const std::size_t c = g.index(i, j, k);
-                if (g.solid[c]) continue;
-                seen[c] = 1;
-                queue.push_back(c);
-                ++inletCells;
-            }
-    if (inletCells == 0) return "the first plane normal to the flow is entirely solid";
-    const char axisName = static_cast<char>('x' + axis);
-    for (std::size_t head = 0; head < queue.size(); ++head) {
-        const std::size_t c = queue[head];
-        const int i = static_cast<int>(c % g.cells[0]);
-        const int j = static_cast<int>((c / g.cells[0]) % g.cells[1]);
-        const int k = static_cast<int>(c / (static_cast<std::size_t>(g.cells[0]) * g.cells[1]));
-        const std::array<int, 3> p{i, j, k};
-        if (p[axis] == g.cells[axis] - 1) return std::nullopt;
-        for (int q = 1; q < D3Q19::q; ++q) {
-            const auto m = open.neighbour(i, j, k, D3Q19::c[q]);
-            if (!m || g.solid[*m] || seen[*m]) continue;
-            seen[*m] = 1;
-            queue.push_back(*m);
-        }
+    return labelPoreClusters(g.cells, g.solid, g.periodic, axis, PoreConnectivity::FacesAndEdges);
+}
+
+std::string percolationFailure(const PoreClusters& clusters, const LatticeGeometry& g)
+{
+    if (clusters.count() == 0) return "every cell is solid";
+    const std::string axis(1, static_cast<char>('x' + clusters.axis));
+    const std::string last = std::to_string(g.cells[clusters.axis] - 1);
+    std::size_t largest = 0, inlet = 0;
+    for (std::size_t c = 0; c < clusters.count(); ++c) {
+        largest = std::max(largest, clusters.size[c]);
+        if (clusters.touches[c][0]) inlet += clusters.size[c];
     }
-    return "no fluid path joins the planes " + std::string(1, axisName) + " = 0 and " + std::string(1, axisName) +
-           " = " + std::to_string(g.cells[axis] - 1) + " (the " + std::to_string(queue.size()) +
-           " fluid cells reached from the inlet plane are closed off)";
+    const std::string found = " (" + std::to_string(clusters.count()) + " fluid clusters, the largest of " +
+                              std::to_string(largest) + " cells)";
+    if (clusters.throughWrap)
+        return "no fluid cluster joins its own image one period along " + axis + " through the periodic faces " +
+               axis + " = 0 and " + axis + " = " + last + found;
+    if (inlet == 0) return "the first plane normal to the flow is entirely solid";
+    return "no fluid path joins the planes " + axis + " = 0 and " + axis + " = " + last + " (the " +
+           std::to_string(inlet) + " fluid cells reached from the inlet plane are closed off)";
+}
+
+std::size_t removeIsolatedPores(LatticeGeometry& g, const PoreClusters& clusters)
+{
+    if (clusters.cellCount() != g.cellCount())
+        throw InputError("removeIsolatedPores: clusters of " + std::to_string(clusters.cellCount()) +
+                         " cells for a lattice of " + std::to_string(g.cellCount()) + ".");
+    std::size_t removed = 0;
+    for (std::size_t c = 0; c < g.cellCount(); ++c) {
+        const std::int32_t label = clusters.label[c];
+        if (label == PoreClusters::solidCell || clusters.percolating[static_cast<std::size_t>(label)]) continue;
+        g.solid[c] = 1;
+        ++removed;
+    }
+    if (removed > 0)
+        std::erase_if(g.wallCuts, [&](const WallCut& cut) { return g.solid[cut.cell] != 0; });
+    return removed;
 }
 
 SparseLattice::SparseLattice(const LatticeGeometry& geometry) : geometry_(geometry)

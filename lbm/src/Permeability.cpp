@@ -1,7 +1,8 @@
 // lbmPermeability's run: the solid on its voxel grid (packing, voxel image or closed STL
 // surface), a forcing for the Stokes regime, the solve, and its files and messages. Darcy
-// permeability k = nu U / F (lattice) times dx^2 (Units); Kozeny-Carman (Carman 1937) estimates
-// k only to pick the force. The settings are read in LbmSettings.cpp, the result files written
+// permeability k = nu U / F (lattice) times dx^2 (Units); only the pore clusters that join inlet
+// and outlet are stepped (the isolated ones are made solid); Kozeny-Carman (Carman 1937) on their
+// porosity estimates k only to pick the force. The settings are read in LbmSettings.cpp, the result files written
 // in ResultFiles.cpp, checkpoints in Checkpoint.cpp and Ctrl-C caught in Interrupt.cpp.
 #include "packfoam/lbm/Permeability.hpp"
 
@@ -66,27 +67,40 @@ PermeabilityResult solveGrid(const VoxelGrid& grid, const Packing* packing, cons
     checkSolvable(grid, packing, settings);
     const int flow = settings.solver.flowAxis;
     const bool pressure = settings.solver.drive == Drive::Pressure;
+    SolverSettings solver = settings.solver;
+    if (pressure && settings.buffer > 0)
+        solver.buffer = std::max(1, static_cast<int>(std::lround(settings.buffer * grid.cells[flow])));
     std::array<bool, 3> periodic{};
     // Along the flow the lattice is periodic for the body force and, for the pressure drive, where
-    // the buffers continue the sample: the solver then wraps its layers into them (Solver.hpp).
+    // buffers continue the sample: the solver then wraps its layers into them (Solver.hpp).
+    // Without buffers the density planes sit on the sample's faces and nothing wraps.
     for (int a = 0; a < 3; ++a)
-        periodic[a] = a == flow ? !pressure || buffersContinueSample(settings, packing) : !settings.wallSides;
+        periodic[a] = a == flow ? !pressure || (solver.buffer > 0 && buffersContinueSample(settings, packing))
+                                : !settings.wallSides;
     if (!pressure && packing && !packing->box.periodic[flow])
         warning("the packing is not periodic along " + std::string(axisNames.name(flow)) +
                 "; the body-force drive joins its two end faces as if it were (drive pressure does not).");
     LatticeGeometry geometry = LatticeGeometry::fromVoxels(grid, periodic);
-    r.porosity = geometry.porosity();
-    if (auto why = findPercolationFailure(geometry, flow)) {
+    // Only the clusters joining inlet and outlet (through the wrap where the lattice wraps)
+    // carry flow; the others are made solid, neither stored nor stepped.
+    const PoreClusters clusters = findPoreClusters(geometry, flow);
+    r.porosity = clusters.porosity();
+    r.connectedPorosity = clusters.connectedPorosity();
+    r.isolatedPorosity = clusters.isolatedPorosity();
+    r.clusters = clusters.count();
+    r.percolatingClusters = clusters.percolatingCount();
+    if (r.percolatingClusters == 0) {
         r.percolating = false;
-        r.note = "the pore space does not percolate along " + std::string(axisNames.name(flow)) + ": " + *why;
+        r.note = "the pore space does not percolate along " + std::string(axisNames.name(flow)) + ": " +
+                 percolationFailure(clusters, geometry);
         r.permeability = 0;
         return r;
     }
+    removeIsolatedPores(geometry, clusters);
     if (packing && settings.interpolation) {
         geometry.wallCuts = computeWallCuts(*packing, geometry, grid.spacing);
         geometry.interpolation = *settings.interpolation;
     }
-    SolverSettings solver = settings.solver;
     const double nu = units.latticeNu;
     double d = 0;
     if (packing) d = units.latticeLength(sauterDiameter(*packing));
@@ -96,17 +110,16 @@ PermeabilityResult solveGrid(const VoxelGrid& grid, const Packing* packing, cons
         solver.force = *settings.latticeForce;
     } else {
         // Pick F so that <u_pore> d / nu = reynolds, with k estimated by Kozeny-Carman.
-        const double eps = std::clamp(r.porosity, 0.05, 0.999);
+        const double eps = std::clamp(r.connectedPorosity, 0.05, 0.999);
         const double kEstimate = kozenyCarmanPermeability(eps, d);
         const double poreVelocity = std::min(settings.reynolds * nu / d, 1e-3);
         solver.force = poreVelocity * eps * nu / kEstimate;
     }
     solver.keepFields = settings.writeFields;
-    if (pressure && settings.buffer > 0)
-        solver.buffer = std::max(1, static_cast<int>(std::lround(settings.buffer * grid.cells[flow])));
     r.lattice = solveLatticePermeability(geometry, solver);
     r.permeability = units.physPermeability(r.lattice.latticePermeability);
-    r.reynolds = r.lattice.superficialVelocity / r.porosity * d / nu;
+    r.reynolds = r.lattice.superficialVelocity / r.connectedPorosity * d / nu;
+    if (settings.writeFields) r.latticeSolid = std::move(geometry.solid);
     return r;
 }
 
@@ -175,6 +188,15 @@ Solid readSolid(const CaseOptions& options, const Dictionary& dict, const LbmSet
     return solid;
 }
 
+/// The connected and isolated porosity for the log line, where some pores are isolated.
+std::string porosityDetail(const PermeabilityResult& r)
+{
+    if (r.isolatedPorosity <= 0) return "";
+    return " (connected " + formatNumber(r.connectedPorosity, 4) + ", isolated " + formatNumber(r.isolatedPorosity, 4) +
+           " made solid; " + std::to_string(r.percolatingClusters) + " of " + std::to_string(r.clusters) +
+           " fluid clusters percolate)";
+}
+
 /// Warns about a result that is not a converged permeability.
 void warnUnlessConverged(const PermeabilityResult& result, const std::filesystem::path& checkpoint)
 {
@@ -217,7 +239,7 @@ RunOutcome runLbmPermeability(const CaseOptions& options, bool restart, const Su
     writeJson(out / "permeability.json", json);
     if (result.lattice.converged) std::filesystem::remove(checkpoint);
     info("permeability " + formatNumber(result.permeability, 5) + " m^2 (" + formatNumber(milliDarcy(result.permeability), 5) +
-         " mD), porosity " + formatNumber(result.porosity, 4) +
+         " mD), porosity " + formatNumber(result.porosity, 4) + porosityDetail(result) +
          ", Re " + formatNumber(result.reynolds, 3) + ", Mach " + formatNumber(result.lattice.mach, 3) + ", " +
          formatNumber(result.lattice.mlups, 4) + " MLUPS, " + formatNumber(result.lattice.wallTime, 3) + " s");
     return result.lattice.interrupted ? RunOutcome::Interrupted : RunOutcome::Finished;

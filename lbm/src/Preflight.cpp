@@ -135,6 +135,9 @@ MemoryEstimate estimateLatticeMemory(std::array<int, 3> cells, double fluidFract
     const double lattice = sample + 2 * bufferCells * cross;
     const double nodes = std::clamp(fluidFraction, 0.0, 1.0) * sample + 2 * bufferCells * cross;
     const bool doubles = s.solver.precision == Precision::Double;
+    // An upper bound where pores are isolated: their cells are made solid before the lattice is
+    // built (Lattice.hpp, removeIsolatedPores), and only the labelling, which needs less than the
+    // node index and is freed before the populations are allocated, sees them.
     MemoryEstimate e;
     e.add("populations", nodes * populationBytesPerNode(s.solver.precision));
     // The voxel grid, the run's geometry and the checkpoint key (sample), the solver's and the
@@ -152,7 +155,7 @@ MemoryEstimate estimateLatticeMemory(std::array<int, 3> cells, double fluidFract
     // buffers), and the written fields' floats.
     double fields = 0;
     if (s.writeFields || bufferCells > 0) fields += 32 * nodes;
-    if (s.writeFields) fields += 17 * sample;
+    if (s.writeFields) fields += 18 * sample;
     e.add("fields", fields);
     // The kernel's set-up tables while the populations are filled, and the program itself:
     // measured at 128^3 (one sphere, CLI and halfway, double and float), the estimate with this

@@ -7,6 +7,7 @@
 #include "packfoam/lbm/D3Q19.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
@@ -20,6 +21,10 @@ Json permeabilityJson(const PermeabilityResult& r, const LbmSettings& s)
     j["permeability"] = r.permeability;
     j["permeabilityMilliDarcy"] = milliDarcy(r.permeability);
     j["porosity"] = r.porosity;
+    j["connectedPorosity"] = r.connectedPorosity;
+    j["isolatedPorosity"] = r.isolatedPorosity;
+    j["clusters"] = r.clusters;
+    j["percolatingClusters"] = r.percolatingClusters;
     j["converged"] = r.percolating ? r.lattice.converged : true;
     j["interrupted"] = r.lattice.interrupted;
     j["percolating"] = r.percolating;
@@ -71,11 +76,17 @@ Json permeabilityJson(const PermeabilityResult& r, const LbmSettings& s)
 void writeFields(const std::filesystem::path& file, const VoxelGrid& grid, const PermeabilityResult& r, const Vec3& origin)
 {
     const std::size_t cells = grid.cellCount();
+    // The nodes are the fluid cells of the lattice the run stepped, the isolated pores left out.
+    const std::vector<std::uint8_t>& stepped = r.latticeSolid.size() == cells ? r.latticeSolid : grid.solid;
     std::vector<float> velocity(3 * cells, 0.0f), pressure(cells, 0.0f);
+    std::vector<std::uint8_t> isolated(cells, 0);
     const double U = r.lattice.superficialVelocity != 0 ? r.lattice.superficialVelocity : 1.0;
     std::size_t node = 0;
     for (std::size_t c = 0; c < cells; ++c) {
-        if (grid.solid[c]) continue;
+        if (stepped[c]) {
+            if (!grid.solid[c]) isolated[c] = 1;
+            continue;
+        }
         for (int a = 0; a < 3; ++a) velocity[3 * c + a] = static_cast<float>(r.lattice.velocity[3 * node + a] / U);
         pressure[c] = static_cast<float>(D3Q19::cs2 * (r.lattice.density[node] - 1.0));
         ++node;
@@ -84,6 +95,7 @@ void writeFields(const std::filesystem::path& file, const VoxelGrid& grid, const
     arrays.push_back({"velocityOverDarcyVelocity", 3, std::move(velocity)});
     arrays.push_back({"latticePressure", 1, std::move(pressure)});
     arrays.push_back({"solid", 1, grid.solid});
+    arrays.push_back({"isolatedPore", 1, std::move(isolated)});
     writeVti(file, grid.cells, {grid.spacing, grid.spacing, grid.spacing}, origin, arrays);
 }
 

@@ -9,8 +9,9 @@
 
 namespace packfoam::lbm {
 
-/// fields.vti: velocity over the Darcy velocity, lattice pressure and the solid flag of every
-/// cell of the sample, the lattice starting at `origin` [m].
+/// fields.vti: velocity over the Darcy velocity, lattice pressure, the solid flag and the
+/// isolated-pore flag (fluid made solid: not joined to inlet and outlet) of every cell of the
+/// sample, the lattice starting at `origin` [m].
 void writeFields(const std::filesystem::path& file, const VoxelGrid& grid, const PermeabilityResult& r, const Vec3& origin);
 
 } // namespace packfoam::lbm

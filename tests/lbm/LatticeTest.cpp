@@ -1,6 +1,6 @@
 // Tests of lbm/src/Lattice.cpp: fluid-node numbering, the AA slots (a bijection with halfway
-// bounce-back at solids and walls), the exact wall cuts of spheres, the boundary-link rules and
-// the percolation check.
+// bounce-back at solids and walls), the exact wall cuts of spheres, the boundary-link rules, the
+// pore clusters and the removal of isolated pores.
 #include "packfoam/lbm/Lattice.hpp"
 
 #include "packfoam/lbm/D3Q19.hpp"
@@ -76,9 +76,15 @@ TEST(LatticeGeometry, NeighbourWrapsOnlyOnPeriodicAxes)
     EXPECT_EQ(g.neighbour(0, 0, 0, {0, 0, -1}), g.index(0, 0, 2));
 }
 
+namespace {
+
+bool percolates(const LatticeGeometry& g, int axis) { return findPoreClusters(g, axis).percolatingCount() > 0; }
+
+} // namespace
+
 TEST(Percolation, OpenChannelPercolates)
 {
-    EXPECT_FALSE(findPercolationFailure(sample(), 2).has_value());
+    EXPECT_TRUE(percolates(sample(), 2));
 }
 
 TEST(Percolation, SolidPlaneBlocksFlow)
@@ -86,14 +92,19 @@ TEST(Percolation, SolidPlaneBlocksFlow)
     auto g = LatticeGeometry::empty({6, 6, 8}, {true, true, true});
     for (int j = 0; j < 6; ++j)
         for (int i = 0; i < 6; ++i) g.solid[g.index(i, j, 4)] = 1;
-    const auto why = findPercolationFailure(g, 2);
-    ASSERT_TRUE(why.has_value());
-    EXPECT_NE(why->find("no fluid path"), std::string::npos) << *why;
+    const PoreClusters clusters = findPoreClusters(g, 2);
+    EXPECT_EQ(clusters.percolatingCount(), 0u);
+    EXPECT_NE(percolationFailure(clusters, g).find("its own image"), std::string::npos) << percolationFailure(clusters, g);
+    // Walled along z, the two halves touch one plane each.
+    g.periodic[2] = false;
+    const PoreClusters walled = findPoreClusters(g, 2);
+    EXPECT_EQ(walled.count(), 2u);
+    EXPECT_NE(percolationFailure(walled, g).find("no fluid path"), std::string::npos) << percolationFailure(walled, g);
     // Along x the same lattice is open.
-    EXPECT_FALSE(findPercolationFailure(g, 0).has_value());
+    EXPECT_TRUE(percolates(g, 0));
     // One hole in the plane opens it again.
     g.solid[g.index(3, 3, 4)] = 0;
-    EXPECT_FALSE(findPercolationFailure(g, 2).has_value());
+    EXPECT_TRUE(percolates(g, 2));
 }
 
 TEST(Percolation, DiagonalLinkCarriesFlow)
@@ -103,17 +114,61 @@ TEST(Percolation, DiagonalLinkCarriesFlow)
     for (auto& s : g.solid) s = 1;
     for (int k = 0; k < 2; ++k) g.solid[g.index(1, 1, k)] = 0;
     for (int k = 2; k < 4; ++k) g.solid[g.index(2, 1, k)] = 0;
-    EXPECT_FALSE(findPercolationFailure(g, 2).has_value());
+    EXPECT_TRUE(percolates(g, 2));
     g.solid[g.index(2, 1, 2)] = 1;
     g.solid[g.index(2, 2, 2)] = 0; // only a corner contact (not a D3Q19 link) remains
-    EXPECT_TRUE(findPercolationFailure(g, 2).has_value());
+    EXPECT_FALSE(percolates(g, 2));
 }
 
 TEST(Percolation, AllSolid)
 {
     auto g = LatticeGeometry::empty({3, 3, 3}, {true, true, true});
     for (auto& s : g.solid) s = 1;
-    EXPECT_TRUE(findPercolationFailure(g, 2).has_value());
+    const PoreClusters clusters = findPoreClusters(g, 2);
+    EXPECT_EQ(clusters.count(), 0u);
+    EXPECT_EQ(percolationFailure(clusters, g), "every cell is solid");
+}
+
+TEST(IsolatedPores, RemovedWithTheirCutsAndEveryKeptLinkUnchanged)
+{
+    // A periodic channel along z with a dead-end pocket off its side, and a sealed cavity and a
+    // closed-off pocket elsewhere in the solid; every fluid cell has a cut on each solid link.
+    auto g = LatticeGeometry::empty({10, 8, 6}, {false, false, true});
+    for (auto& s : g.solid) s = 1;
+    const auto open = [&](int i, int j, int k) { g.solid[g.index(i, j, k)] = 0; };
+    for (int k = 0; k < 6; ++k)
+        for (int j = 2; j < 4; ++j)
+            for (int i = 1; i < 3; ++i) open(i, j, k); // the channel
+    open(3, 2, 2);
+    open(4, 2, 2); // the dead end
+    open(7, 5, 1);
+    open(7, 5, 2); // the cavity
+    open(7, 2, 4); // a single closed cell
+    for (std::size_t c = 0; c < g.cellCount(); ++c)
+        for (int q = 1; q < 19 && !g.solid[c]; ++q)
+            if (!g.isFluidLink(c, q)) g.wallCuts.push_back({c, q, 0.3});
+    const LatticeGeometry before = g;
+    const PoreClusters clusters = findPoreClusters(g, 2);
+    ASSERT_EQ(clusters.count(), 3u);
+    EXPECT_EQ(clusters.percolatingCount(), 1u);
+    EXPECT_EQ(clusters.connectedCells(), 24u + 2u); // the dead end belongs to the channel
+    EXPECT_EQ(removeIsolatedPores(g, clusters), 3u);
+    EXPECT_EQ(g.fluidCount(), 26u);
+    for (const WallCut& cut : g.wallCuts) EXPECT_FALSE(g.solid[cut.cell]) << "a cut of a removed cell kept";
+    for (std::size_t c = 0; c < g.cellCount(); ++c) {
+        if (g.solid[c]) continue;
+        for (int q = 1; q < 19; ++q) {
+            ASSERT_EQ(g.isFluidLink(c, q), before.isFluidLink(c, q));
+            if (g.isFluidLink(c, q)) continue;
+            const auto m = g.neighbour(g.coordinates(c)[0], g.coordinates(c)[1], g.coordinates(c)[2], D3Q19::c[q]);
+            if (m) {
+                EXPECT_TRUE(before.solid[*m]) << "a kept link points into a removed cell";
+            }
+            EXPECT_EQ(g.boundaryLink(c, q).kind, before.boundaryLink(c, q).kind);
+            EXPECT_EQ(g.boundaryLink(c, q).delta, before.boundaryLink(c, q).delta);
+        }
+    }
+    EXPECT_EQ(SparseLattice(g).nodeCount(), 26u);
 }
 
 TEST(WallCuts, MatchTheSphereSurfaceAlongEachLink)

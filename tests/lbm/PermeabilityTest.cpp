@@ -1,5 +1,6 @@
 // Tests of lbm/src/Permeability.cpp: lbmDict keys and their errors, the non-percolating case
-// (k = 0 with the reason), the app's files: permeability.json and fields.vti, nothing written
+// (k = 0 with the reason), isolated pores left out of the lattice (a sealed cavity, a cluster
+// that touches both faces of a periodic sample without wrapping), the app's files: permeability.json and fields.vti, nothing written
 // when the run fails, voxel-image input, and a run stopped by SIGINT that -restart continues.
 #include "packfoam/lbm/Permeability.hpp"
 
@@ -105,6 +106,88 @@ TEST(Permeability, ClosedPoreSpaceGivesZeroWithReason)
     EXPECT_FALSE(j["percolating"].get<bool>());
 }
 
+namespace {
+
+/// 12^3 voxels of 0.1 mm: a solid block of 6^3 in the middle, with a sealed cavity of 2^3 at its
+/// centre where `cavity`.
+VoxelGrid blockImage(bool cavity)
+{
+    VoxelGrid g;
+    g.cells = {12, 12, 12};
+    g.spacing = 1e-4;
+    g.solid.assign(g.cellCount(), 0);
+    for (int k = 3; k < 9; ++k)
+        for (int j = 3; j < 9; ++j)
+            for (int i = 3; i < 9; ++i) {
+                const bool inside = cavity && i >= 5 && i < 7 && j >= 5 && j < 7 && k >= 5 && k < 7;
+                g.solid[g.index(i, j, k)] = inside ? 0 : 1;
+            }
+    return g;
+}
+
+} // namespace
+
+TEST(Permeability, SealedCavityIsLeftOutAndLeavesKUnchanged)
+{
+    // The cavity is a fluid cluster of its own: counted in the porosity, made solid before the
+    // lattice is built, so k is the filled block's and its 8 cells are not stepped.
+    setQuiet(true);
+    const VoxelGrid withCavity = blockImage(true), filled = blockImage(false);
+    const double cells = 1728, block = 216, cavity = 8;
+    for (const char* drive : {"sides periodic; drive bodyForce;", "sides wall; drive pressure; buffer 0.25;",
+                              "sides periodic; drive pressure; buffers sample; buffer 0.25;"}) {
+        LbmSettings s = readLbmSettings(dict(std::string(drive) + " latticeForce 1e-6; tolerance 1e-7; writeFields false;"));
+        s.solver.progress = false;
+        const PermeabilityResult open = computePermeability(withCavity, s), closed = computePermeability(filled, s);
+        ASSERT_TRUE(open.percolating && open.lattice.converged) << drive;
+        EXPECT_NEAR(open.permeability / closed.permeability, 1, 1e-12) << drive;
+        EXPECT_DOUBLE_EQ(open.porosity, (cells - block + cavity) / cells) << drive;
+        EXPECT_DOUBLE_EQ(open.connectedPorosity, closed.porosity) << drive;
+        EXPECT_DOUBLE_EQ(open.isolatedPorosity, cavity / cells) << drive;
+        EXPECT_EQ(open.clusters, 2u) << drive;
+        EXPECT_EQ(open.percolatingClusters, 1u) << drive;
+        EXPECT_EQ(open.lattice.fluidNodes, closed.lattice.fluidNodes) << drive;
+        const Json j = permeabilityJson(open, s);
+        EXPECT_DOUBLE_EQ(j["isolatedPorosity"].get<double>(), cavity / cells) << drive;
+        EXPECT_EQ(j["clusters"].get<int>(), 2) << drive;
+    }
+    LbmSettings s = readLbmSettings(dict("sides periodic; drive bodyForce; latticeForce 1e-6; tolerance 1e-7; writeFields false;"));
+    s.solver.progress = false;
+    EXPECT_EQ(computePermeability(withCavity, s).lattice.fluidNodes, static_cast<std::size_t>(cells - block));
+}
+
+TEST(Permeability, ClusterTouchingBothFacesWithoutWrappingCarriesNoPeriodicFlow)
+{
+    // A diagonal channel (x = k, y = 3..4) through 6 layers of a 12-wide box walled in x and y: it
+    // joins the faces z = 0 and z = 5 but not its own image one period along z.
+    VoxelGrid g;
+    g.cells = {12, 8, 6};
+    g.spacing = 1e-4;
+    g.solid.assign(g.cellCount(), 1);
+    for (int k = 0; k < 6; ++k)
+        for (int j = 3; j < 5; ++j) g.solid[g.index(k + 2, j, k)] = 0;
+    setQuiet(true);
+    const std::string common = "sides wall; latticeForce 1e-6; tolerance 1e-6; writeFields false; ";
+    for (const char* drive : {"drive bodyForce;", "drive pressure; buffers sample; buffer 0.5;"}) {
+        LbmSettings s = readLbmSettings(dict(common + drive));
+        s.solver.progress = false;
+        const PermeabilityResult r = computePermeability(g, s);
+        EXPECT_FALSE(r.percolating) << drive;
+        EXPECT_EQ(r.permeability, 0.0) << drive;
+        EXPECT_NE(r.note.find("its own image"), std::string::npos) << r.note;
+        EXPECT_EQ(r.clusters, 1u);
+        EXPECT_EQ(r.percolatingClusters, 0u);
+        EXPECT_DOUBLE_EQ(r.connectedPorosity, 0.0);
+    }
+    // Between density planes on its faces (no buffers, nothing wraps) it does carry flow.
+    LbmSettings s = readLbmSettings(dict(common + "drive pressure; buffers sample; buffer 0;"));
+    s.solver.progress = false;
+    const PermeabilityResult r = computePermeability(g, s);
+    EXPECT_TRUE(r.percolating);
+    EXPECT_GT(r.permeability, 0.0);
+    EXPECT_DOUBLE_EQ(r.connectedPorosity, r.porosity);
+}
+
 TEST(Permeability, AppWritesResultAndFields)
 {
     setQuiet(true);
@@ -115,7 +198,8 @@ TEST(Permeability, AppWritesResultAndFields)
     runLbmPermeability(options);
     const Json j = readJson(dir / "postProcessing" / "lbmPermeability" / "permeability.json");
     for (const char* key : {"permeability", "porosity", "converged", "wallTime", "method", "mlups", "steps",
-                            "resolution", "tau", "collision", "tortuosity", "Re", "Mach"})
+                            "resolution", "tau", "collision", "tortuosity", "Re", "Mach", "connectedPorosity",
+                            "isolatedPorosity", "clusters", "percolatingClusters"})
         EXPECT_TRUE(j.contains(key)) << key;
     EXPECT_TRUE(j["converged"].get<bool>());
     EXPECT_GT(j["permeability"].get<double>(), 0);

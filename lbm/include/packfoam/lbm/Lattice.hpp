@@ -5,6 +5,7 @@
 // indirect addressing of Mattila et al. (2007); solid nodes are never stored or updated.
 #pragma once
 
+#include "packfoam/core/PoreClusters.hpp"
 #include "packfoam/core/Voxeliser.hpp"
 
 #include <array>
@@ -99,9 +100,21 @@ struct LatticeGeometry {
 /// the link at which it first enters a sphere or one of its periodic images. Sorted by (cell, q).
 std::vector<WallCut> computeWallCuts(const Packing& packing, const LatticeGeometry& geometry, double spacing);
 
-/// Why the pore space does not carry flow along an axis, or nullopt if some fluid path
-/// joins the first and the last plane (through D3Q19 links).
-std::optional<std::string> findPercolationFailure(const LatticeGeometry& geometry, int axis);
+/// The fluid clusters of `geometry` through its D3Q19 links (the 18 neighbours the flow reaches,
+/// wrapping on periodic axes), judged along `axis`: a cluster percolates through the wrap where
+/// geometry.periodic[axis] (it joins its own image one period along), else when it touches the
+/// first and the last plane. Dead ends of a percolating cluster belong to it.
+PoreClusters findPoreClusters(const LatticeGeometry& geometry, int axis);
+
+/// Why no cluster of `clusters` (of `geometry`) carries flow along their axis: the note of a run
+/// with k = 0.
+std::string percolationFailure(const PoreClusters& clusters, const LatticeGeometry& geometry);
+
+/// Makes every cell of a cluster that does not percolate solid and drops the wall cuts of those
+/// cells, so that the sparse lattice neither stores nor steps them. Cells joined by a D3Q19 link
+/// share a cluster, so no kept cell links to a removed one and every kept link (fluid, wall cut,
+/// density plane) stays as it was. Returns the cells removed.
+std::size_t removeIsolatedPores(LatticeGeometry& geometry, const PoreClusters& clusters);
 
 /// Fluid nodes only: node n lives in cell cellOfNode[n]; nodeOfCell is -1 for solid cells.
 class SparseLattice {

@@ -10,19 +10,31 @@
 #include "packfoam/lbm/LbmSettings.hpp"
 #include "packfoam/lbm/Solver.hpp"
 
+#include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace packfoam::lbm {
 
 /// The physical result of a run.
 struct PermeabilityResult {
     double permeability = 0;     ///< [m^2]
-    double porosity = 0;         ///< of the voxelised pore space
+    double porosity = 0;         ///< of the voxelised pore space (isolated pores included)
+    /// Of the fluid clusters that join inlet and outlet (their dead ends included): the pores
+    /// the run stepped. The rest, isolatedPorosity, was made solid before the lattice was built.
+    double connectedPorosity = 0;
+    double isolatedPorosity = 0;
+    std::size_t clusters = 0;            ///< fluid clusters through D3Q19 links
+    std::size_t percolatingClusters = 0; ///< of them, those joining inlet and outlet
     bool percolating = true;
     std::string note;            ///< why k = 0, when the pore space does not percolate
+    /// The cells the lattice held as solid (the voxels' solid and the isolated pores), kept when
+    /// the fields are written: their fluid cells are the nodes of LatticeSolution::velocity.
+    std::vector<std::uint8_t> latticeSolid;
     double reynolds = 0;         ///< <u_pore> d32 / nu
     double physDx = 0;
     std::array<int, 3> cells{0, 0, 0};
