@@ -1,5 +1,6 @@
 // Tests utilities/src/FoamPermeability.cpp without OpenFOAM: reading function-object output
-// (restarts merged), the flow-rate steadiness test, Darcy's law with units, and the GCI.
+// (restarts merged), the flow-rate steadiness test, Darcy's law with units, the GCI, and the
+// connected porosity carried over from poreMesh's case.json.
 #include "packfoam/core/AtomicFile.hpp"
 #include "packfoam/core/Error.hpp"
 #include "packfoam/core/Json.hpp"
@@ -118,6 +119,26 @@ TEST(FoamPermeability, BodyForceUsesTheGradient)
     const Json j = computeFoamPermeability(dir, 1.0);
     const double expected = 3 * 0.02 / (0.5 * 2.0) * 1e-6; // nu Q / (A G)
     EXPECT_NEAR(j["permeability"].get<double>(), expected, 1e-9 * expected);
+    fs::remove_all(dir);
+}
+
+TEST(FoamPermeability, CarriesTheConnectedPorosityOfPoreMeshsAnalysis)
+{
+    // Without poreSpace's regions (an older case) the keys are left out; with them the porosity
+    // less the isolated pores' is the connected porosity.
+    const fs::path dir = fakeCase("perm-connected", 2000, "pressure");
+    EXPECT_FALSE(computeFoamPermeability(dir, 1.0).contains("connectedPorosity"));
+    const fs::path caseJson = dir / "postProcessing" / "poreMesh" / "case.json";
+    Json c = readJson(caseJson);
+    c["poreSpace"] = {{"porosity", 0.61}, {"connectedPorosity", 0.56}, {"isolatedPorosity", 0.05},
+                      {"clusters", 7}, {"percolatingClusters", 2}, {"components", 7}};
+    writeJson(caseJson, c);
+    const Json j = computeFoamPermeability(dir, 1.0);
+    EXPECT_DOUBLE_EQ(j["porosity"].get<double>(), 0.6);
+    EXPECT_DOUBLE_EQ(j["isolatedPorosity"].get<double>(), 0.05);
+    EXPECT_DOUBLE_EQ(j["connectedPorosity"].get<double>(), 0.6 - 0.05);
+    EXPECT_EQ(j["clusters"].get<int>(), 7);
+    EXPECT_EQ(j["percolatingClusters"].get<int>(), 2);
     fs::remove_all(dir);
 }
 

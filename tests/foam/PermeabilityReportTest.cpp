@@ -239,6 +239,40 @@ TEST(PermeabilityReport, ReportShowsMissingAndUnconvergedAndChecksFail)
     EXPECT_TRUE(fs::is_regular_file(s.outputDir / "report.md"));
 }
 
+TEST(PermeabilityReport, ShowsBothSolversConnectedPorosityWhereTheyCarryIt)
+{
+    TempDir t;
+    writeLbmRun(t.path() / "lbm-16", 16, 1.0e-9, true, 0.5);
+    const auto reportOn = [&] {
+        writeTextFile(t.path() / "system" / "reportDict",
+                      "results ( \"*/postProcessing/*/permeability.json\" );\nplots false;\n");
+        const ReportSettings s = readReportSettings(Dictionary::readFile(t.path() / "system" / "reportDict"), t.path());
+        const Json j = writePermeabilityReport(s);
+        return std::pair{j, readTextFile(s.outputDir / "report.md")};
+    };
+    // Older results without it: no column.
+    EXPECT_EQ(reportOn().second.find("connected porosity"), std::string::npos);
+    const fs::path lbm = t.path() / "lbm-16" / "postProcessing" / "lbmPermeability" / "permeability.json";
+    Json l = readJson(lbm);
+    l["connectedPorosity"] = 0.7612;
+    writeJson(lbm, l);
+    Json f;
+    f["method"] = "openfoam-simpleFoam";
+    f["permeability"] = 1.05e-9;
+    f["porosity"] = 0.784;
+    f["connectedPorosity"] = 0.7598;
+    f["converged"] = true;
+    f["wallTime"] = 30;
+    f["background"] = 16;
+    writeJson(t.path() / "foam-16" / "postProcessing" / "foamPermeability" / "permeability.json", f);
+    const auto [j, md] = reportOn();
+    EXPECT_NE(md.find("| porosity | connected porosity |"), std::string::npos) << md;
+    EXPECT_NE(md.find("| 0.7612 |"), std::string::npos) << md;
+    EXPECT_NE(md.find("| 0.7598 |"), std::string::npos) << md;
+    ASSERT_EQ(j["cases"].size(), 2u);
+    for (const Json& c : j["cases"]) EXPECT_TRUE(c.contains("connectedPorosity")) << c.dump();
+}
+
 TEST(PermeabilityReport, BadReportDictNamesTheKey)
 {
     TempDir t;

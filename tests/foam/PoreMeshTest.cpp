@@ -1,5 +1,6 @@
 // Tests utilities/src/PoreMesh*.cpp and PoreSpace.cpp without OpenFOAM: the dictionary,
-// the case geometry and drive, the pore-space analysis behind locationInMesh, the written case.
+// the case geometry and drive, the pore-space analysis behind locationInMesh (regions, their
+// percolation through cyclic faces, a point in each percolating region), the written case.
 #include "packfoam/core/AtomicFile.hpp"
 #include "packfoam/core/Error.hpp"
 #include "packfoam/core/Json.hpp"
@@ -164,6 +165,78 @@ TEST(PoreSpace, PicksTheConnectedPoreNotAPocket)
     EXPECT_GT(sphereClearance(p, pores.location), 0);
 }
 
+namespace {
+
+/// A solid unit cube of 16^3 voxels with the listed fluid voxels.
+struct VoxelBlock {
+    VoxelGrid grid;
+    Box box;
+    VoxelBlock()
+    {
+        grid.cells = {16, 16, 16};
+        grid.spacing = 1.0 / 16;
+        grid.solid.assign(grid.cellCount(), 1);
+        box.length = {1, 1, 1};
+        box.periodic = {false, false, false};
+    }
+    void open(int i0, int i1, int j0, int j1, int k0, int k1)
+    {
+        for (int k = k0; k < k1; ++k)
+            for (int j = j0; j < j1; ++j)
+                for (int i = i0; i < i1; ++i) grid.solid[grid.index(i, j, k)] = 0;
+    }
+};
+
+} // namespace
+
+TEST(PoreSpace, EveryPercolatingRegionGetsALocationAndCavitiesAreIsolated)
+{
+    // Two separate channels along z (4x4 and 3x3 voxels), a sealed cavity of 8 voxels and a
+    // dead end off the larger channel.
+    VoxelBlock b;
+    b.open(2, 6, 2, 6, 0, 16);
+    b.open(6, 9, 3, 5, 7, 9); // the dead end
+    b.open(11, 14, 11, 14, 0, 16);
+    b.open(12, 14, 4, 6, 8, 10);
+    const auto pores = analysePoreSpace(b.grid, b.box, {false, false, false}, 2);
+    EXPECT_EQ(pores.components, 3);
+    EXPECT_EQ(pores.percolatingComponents, 2);
+    const double cells = 4096, connected = 16 * 16 + 3 * 2 * 2 + 9 * 16;
+    EXPECT_DOUBLE_EQ(pores.connectedPorosity, connected / cells);
+    EXPECT_DOUBLE_EQ(pores.isolatedPorosity, 8 / cells);
+    EXPECT_DOUBLE_EQ(pores.porosity, (connected + 8) / cells);
+    ASSERT_EQ(pores.locations.size(), 2u);
+    EXPECT_EQ(pores.unmeshedRegions, 0);
+    EXPECT_EQ(pores.locations[0], pores.location);
+    const auto voxelOf = [&](const Vec3& p) {
+        return std::array<int, 3>{static_cast<int>(p.x * 16), static_cast<int>(p.y * 16), static_cast<int>(p.z * 16)};
+    };
+    const auto first = voxelOf(pores.locations[0]), second = voxelOf(pores.locations[1]);
+    EXPECT_TRUE(first[0] >= 2 && first[0] < 9 && first[1] >= 2 && first[1] < 6) << "the larger channel first";
+    EXPECT_TRUE(second[0] >= 11 && second[0] < 14 && second[1] >= 11 && second[1] < 14) << "then the smaller";
+}
+
+TEST(PoreSpace, AlongACyclicFlowARegionMustJoinItsOwnImage)
+{
+    // A staircase channel that climbs 8 voxels in x over the 16 layers: it touches both faces,
+    // but through the cyclic faces its end meets nothing, so no flow is possible.
+    VoxelBlock b;
+    for (int k = 0; k < 16; ++k) b.open(2 + k / 2, 4 + k / 2, 6, 9, k, k + 1);
+    EXPECT_NO_THROW(analysePoreSpace(b.grid, b.box, {false, false, false}, 2));
+    try {
+        analysePoreSpace(b.grid, b.box, {false, false, true}, 2);
+        FAIL() << "a region that does not wrap was taken for a flow path";
+    } catch (const InputError& e) {
+        EXPECT_THAT(e.what(), HasSubstr("its own image"));
+    }
+    // The straight channel beside it wraps.
+    b.open(12, 15, 12, 15, 0, 16);
+    const auto pores = analysePoreSpace(b.grid, b.box, {false, false, true}, 2);
+    EXPECT_EQ(pores.percolatingComponents, 1);
+    EXPECT_GT(pores.isolatedPorosity, 0);
+    EXPECT_GT(pores.location.x, 0.75);
+}
+
 TEST(PoreMeshCase, WritesACompleteCase)
 {
     const fs::path dir = freshDir("poremesh-case");
@@ -192,6 +265,16 @@ TEST(PoreMeshCase, WritesACompleteCase)
     const double r = c["lengthScale"].get<double>() > 0 ? std::cbrt(3 * 0.216 / (4 * std::numbers::pi)) : 0;
     EXPECT_GT(norm(loc - Vec3{0.5, 0.5, 0.5}), r);
     EXPECT_EQ(c["drive"], "bodyForce");
+    // The same point as the one entry of locationsInMesh, which the template's snappyHexMeshDict takes.
+    EXPECT_THAT(snappy, HasSubstr("locationsInMesh\n(\n    (" + std::string(m[0]).substr(15) + " none)\n);"));
+    EXPECT_THAT(readTextFile(dir / "system" / "snappyHexMeshDict"), HasSubstr("locationsInMesh $locationsInMesh;"));
+    ASSERT_EQ(c["locationsInMesh"].size(), 1u);
+    const Json& pores = c["poreSpace"];
+    for (const char* key : {"connectedPorosity", "isolatedPorosity", "clusters", "percolatingClusters"})
+        EXPECT_TRUE(pores.contains(key)) << key;
+    EXPECT_EQ(pores["percolatingClusters"].get<int>(), 1);
+    EXPECT_NEAR(pores["connectedPorosity"].get<double>() + pores["isolatedPorosity"].get<double>(),
+                pores["porosity"].get<double>(), 1e-12);
     fs::remove_all(dir);
 }
 

@@ -94,7 +94,13 @@ std::string poreMeshParameters(const CaseGeometry& g, const PoreMeshSettings& s)
       << "// Refinement levels (min max) at the sphere surfaces.\n"
       << "surfaceLevel (" << s.surfaceLevel[0] << ' ' << s.surfaceLevel[1] << ");\n\n"
       << "// Chosen by poreMesh in the largest connected pore, checked outside every sphere.\n"
-      << "locationInMesh " << vec(g.locationInMesh) << ";\n";
+      << "locationInMesh " << vec(g.locationInMesh) << ";\n\n"
+      << "// The same and a point in every other pore region that joins inlet and outlet, all unzoned\n"
+      << "// (cellZone none): snappyHexMesh keeps every region holding one.\n"
+      << "locationsInMesh\n(\n";
+    const auto& points = g.locationsInMesh.empty() ? std::vector<Vec3>{g.locationInMesh} : g.locationsInMesh;
+    for (const Vec3& p : points) o << "    (" << vec(p) << " none)\n";
+    o << ");\n";
     return o.str();
 }
 

@@ -283,6 +283,20 @@ long meshCells(const fs::path& caseDir)
     return cells;
 }
 
+/// The pore regions of poreMesh's voxel analysis (case.json's poreSpace; older cases lack them):
+/// isolatedPorosity (regions that do not join inlet and outlet, of the packing's box), the
+/// porosity less it as connectedPorosity, the regions and those percolating.
+void addPoreClusters(Json& j, const Json& caseInfo)
+{
+    const auto pores = caseInfo.find("poreSpace");
+    if (pores == caseInfo.end() || !pores->contains("isolatedPorosity")) return;
+    const double isolated = pores->at("isolatedPorosity").get<double>();
+    j["connectedPorosity"] = j.at("porosity").get<double>() - isolated;
+    j["isolatedPorosity"] = isolated;
+    j["clusters"] = pores->at("clusters");
+    j["percolatingClusters"] = pores->at("percolatingClusters");
+}
+
 } // namespace
 
 Json computeFoamPermeability(const fs::path& caseDir, double wallTime)
@@ -319,6 +333,7 @@ Json computeFoamPermeability(const fs::path& caseDir, double wallTime)
     j["permeabilityMilliDarcy"] = milliDarcy(k);
     // With buffers k is the packing's, so is the porosity (the buffers are all fluid).
     j["porosity"] = drive.planes ? info_.at("packingPorosity") : info_.at("porosity");
+    addPoreClusters(j, info_);
     j["converged"] = converged;
     j["wallTime"] = wallTime;
     j["method"] = "openfoam-simpleFoam";

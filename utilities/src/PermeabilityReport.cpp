@@ -165,6 +165,7 @@ ReportRow rowFromJson(const Json& j, const std::string& name, const fs::path& fi
     r.percolating = j.value("percolating", true);
     r.permeability = numberOf(j, "permeability");
     r.porosity = numberOf(j, "porosity");
+    r.connectedPorosity = numberOf(j, "connectedPorosity");
     r.wallTime = numberOf(j, "wallTime");
     r.cells = numberOf(j, "cells");
     r.resolution = numberOf(j, "resolution");
@@ -280,6 +281,7 @@ Json writePermeabilityReport(const ReportSettings& settings)
         put("wallTime", r.wallTime);
         put("permeability", r.permeability);
         put("porosity", r.porosity);
+        put("connectedPorosity", r.connectedPorosity);
         if (r.reference) e["reference"] = r.reference->permeability;
         put("relativeError", r.relativeError());
         if (!r.note.empty()) e["note"] = r.note;

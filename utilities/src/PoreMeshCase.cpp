@@ -51,9 +51,29 @@ void warnAboutPoreSpace(const PoreSpace& pores, const PoreMeshSettings& s)
         warning("the widest point of the largest pore is only " + formatNumber(pores.clearance / dx, 3) +
                 " background cells from the solid: raise background (now " + std::to_string(s.background) +
                 ") so that snappyHexMesh keeps the cell holding locationInMesh.");
-    if (pores.pocketFraction > 0.01)
-        warning(formatNumber(100 * pores.pocketFraction, 3) + " % of the box is fluid in pockets not connected to "
-                "the main pore; the mesh leaves them out (no flow passes through them).");
+    if (pores.isolatedPorosity > 0.01)
+        warning(formatNumber(100 * pores.isolatedPorosity, 3) + " % of the box is fluid in pockets that do not join "
+                "inlet and outlet; the mesh leaves them out (no flow passes through them; with buffers those that "
+                "open onto a face are meshed as dead ends).");
+    if (pores.percolatingComponents > 1)
+        info("poreMesh: " + std::to_string(pores.percolatingComponents) + " separate pore regions join inlet and outlet; "
+             "locationsInMesh holds a point in " + std::to_string(pores.locations.size()) + " of them.");
+    if (pores.unmeshedRegions > 0)
+        warning(std::to_string(pores.unmeshedRegions) + " of the " + std::to_string(pores.percolatingComponents) +
+                " pore regions that join inlet and outlet get no point in locationsInMesh (none of their voxels is "
+                "clear of the solid, or more than " + std::to_string(maxMeshedRegions) +
+                " regions), so the mesh leaves them out and k misses their flow; raise background.");
+}
+
+/// The points snappyHexMesh keeps the pore regions by, each checked outside every sphere.
+void setLocations(CaseGeometry& g, const PoreSpace& pores, const Packing* unit)
+{
+    g.locationInMesh = pores.location;
+    g.locationsInMesh = pores.locations;
+    if (!unit) return;
+    for (const Vec3& p : g.locationsInMesh)
+        if (sphereClearance(*unit, p) <= 0)
+            throw NumericalError("locationInMesh " + vec(p) + " lies inside a sphere: it would mesh the solid.");
 }
 
 void warnAboutContacts(const PoreMeshSettings& s)
@@ -172,12 +192,21 @@ Json caseJson(const CaseGeometry& g, const PoreSpace& pores, const PoreMeshSetti
     j["contactFactor"] = s.contactFactor;
     j["triangles"] = triangles;
     j["locationInMesh"] = {g.locationInMesh.x, g.locationInMesh.y, g.locationInMesh.z};
+    Json locations = Json::array();
+    for (const Vec3& p : g.locationsInMesh) locations.push_back({p.x, p.y, p.z});
+    j["locationsInMesh"] = locations;
     j["locationClearance"] = pores.clearance;
+    // The voxels of the solid's own box (buffers left out), regions 6-connected as the mesh's cells.
     j["poreSpace"] = {{"voxels", {pores.voxels[0], pores.voxels[1], pores.voxels[2]}},
                       {"components", pores.components},
                       {"largestFraction", pores.largestFraction},
                       {"pocketFraction", pores.pocketFraction},
-                      {"porosity", pores.porosity}};
+                      {"porosity", pores.porosity},
+                      {"connectedPorosity", pores.connectedPorosity},
+                      {"isolatedPorosity", pores.isolatedPorosity},
+                      {"clusters", pores.components},
+                      {"percolatingClusters", pores.percolatingComponents},
+                      {"unmeshedClusters", pores.unmeshedRegions}};
     j["flowRateEstimate"] = g.flowRateEstimate;
     j["flowRateTolerance"] = s.flowRateTolerance;
     j["flowRateWindow"] = s.flowRateWindow;
@@ -219,9 +248,7 @@ Json writePoreMeshCase(const fs::path& caseDir, const Packing& packing, const Po
     const double rMin = unit.minRadius();
     const double memoryEstimate = checkPoreMeshInput(unit, g, s).total(); // before anything is allocated or written
     const PoreSpace pores = analysePoreSpace(unit, wrapAxes(g, s), s.flowAxis, analysisResolution(s, 6.0 / rMin));
-    g.locationInMesh = pores.location;
-    if (sphereClearance(unit, g.locationInMesh) <= 0)
-        throw NumericalError("locationInMesh " + vec(g.locationInMesh) + " lies inside a sphere: it would mesh the solid.");
+    setLocations(g, pores, &unit);
     warnAboutPoreSpace(pores, s);
 
     Json extra;
@@ -249,7 +276,7 @@ Json writePoreMeshCase(const fs::path& caseDir, const SurfaceSolid& solid, const
     VoxelGrid unitVoxels = voxels;
     unitVoxels.spacing *= inv;
     const PoreSpace pores = analysePoreSpace(unitVoxels, unitBox, wrapAxes(g, s), s.flowAxis);
-    g.locationInMesh = pores.location;
+    setLocations(g, pores, nullptr);
     warnAboutPoreSpace(pores, s);
 
     TriangleMesh unit = solid.mesh;

@@ -58,6 +58,14 @@ MeshingRuns runMeshers(const fs::path& caseDir, int ranks, int flowAxis)
     return runs;
 }
 
+/// The pore regions the mesh keeps apart at most: one per point of locationsInMesh (older cases
+/// have only locationInMesh). Buffers may join some of them into one.
+int meshedRegions(const Json& caseInfo)
+{
+    const auto it = caseInfo.find("locationsInMesh");
+    return it == caseInfo.end() ? 1 : std::max(1, static_cast<int>(it->size()));
+}
+
 /// mesh.json: the cells, the mesh's fluid fraction against the voxel porosity, the pockets.
 Json meshReport(const CheckMeshSummary& summary, const Json& caseInfo, const MeshingRuns& runs, int ranks)
 {
@@ -72,7 +80,7 @@ Json meshReport(const CheckMeshSummary& summary, const Json& caseInfo, const Mes
     r["porosity"] = porosity;
     r["lostFraction"] = porosity - meshFraction;
     r["regions"] = summary.regions;
-    r["pocketsRemoved"] = caseInfo.at("poreSpace").at("components").get<int>() - 1;
+    r["pocketsRemoved"] = caseInfo.at("poreSpace").at("components").get<int>() - meshedRegions(caseInfo);
     r["checkMesh"] = summary.ok ? "Mesh OK" : "failed " + std::to_string(summary.failedChecks) + " checks";
     r["blockMeshTime"] = runs.blockMesh.wallSeconds;
     r["snappyHexMeshTime"] = runs.snappyHexMesh.wallSeconds;
@@ -81,8 +89,8 @@ Json meshReport(const CheckMeshSummary& summary, const Json& caseInfo, const Mes
 }
 
 /// A point inside a sphere meshes the solid and checkMesh still says OK: catch it by volume;
-/// then several regions, then checkMesh's own verdict.
-void requireSoundMesh(const Json& r, const CheckMeshSummary& summary, const std::string& checkLog,
+/// then more regions than the points of locationsInMesh, then checkMesh's own verdict.
+void requireSoundMesh(const Json& r, const CheckMeshSummary& summary, int maxRegions, const std::string& checkLog,
                       const std::string& snappyLog)
 {
     const double porosity = r["porosity"].get<double>(), meshFraction = r["meshFluidFraction"].get<double>();
@@ -90,8 +98,9 @@ void requireSoundMesh(const Json& r, const CheckMeshSummary& summary, const std:
         throw NumericalError("the mesh holds fluid fraction " + formatNumber(meshFraction, 4) + " but the voxel porosity is " +
                              formatNumber(porosity, 4) + ": snappyHexMesh meshed the wrong region or lost much of the "
                              "pore space; see " + snappyLog + " and raise background.");
-    if (summary.regions > 1)
-        throw NumericalError("the mesh has " + std::to_string(summary.regions) + " disconnected regions; see " + checkLog +
+    if (summary.regions > maxRegions)
+        throw NumericalError("the mesh has " + std::to_string(summary.regions) + " disconnected regions where the pore "
+                             "space has " + std::to_string(maxRegions) + " that join inlet and outlet; see " + checkLog +
                              "; raise background or surfaceLevel so that the pore throats are resolved.");
     if (!summary.ok)
         throw NumericalError("checkMesh rejects the mesh (" + std::to_string(summary.failedChecks) + " failed checks); see " +
@@ -126,7 +135,7 @@ Json runPoreMeshing(const fs::path& caseDir, int ranks)
          formatNumber(100 * (porosity - meshFraction) / porosity, 3) + " % of the fluid lost); " +
          std::to_string(r["pocketsRemoved"].get<int>()) + " isolated pockets left out; checkMesh: " +
          r["checkMesh"].get<std::string>() + "; snappyHexMesh " + formatNumber(runs.snappyHexMesh.wallSeconds, 3) + " s");
-    requireSoundMesh(r, summary, checkLog, runs.snappyHexMesh.log.lexically_normal().string());
+    requireSoundMesh(r, summary, meshedRegions(caseInfo), checkLog, runs.snappyHexMesh.log.lexically_normal().string());
     return r;
 }
 

@@ -1,9 +1,10 @@
 // The pore space of a packing or any voxelised solid: connected fluid regions (6-connected,
-// wrapping on cyclic axes) and a locationInMesh in the largest region that connects inlet to
-// outlet, at the sampled point farthest from the solid and the faces (snappyHexMesh keeps that
-// region). Distances to a voxel solid: the exact squared distance transform of Felzenszwalb &
+// wrapping on cyclic axes, core/PoreClusters) and a locationInMesh in the largest region that
+// connects inlet to outlet (through the cyclic faces where the flow is cyclic), at the sampled
+// point farthest from the solid and the faces (snappyHexMesh keeps that region). Distances to a voxel solid: the exact squared distance transform of Felzenszwalb &
 // Huttenlocher (2012), one 1-D lower-envelope pass per axis.
 #include "packfoam/core/Error.hpp"
+#include "packfoam/core/PoreClusters.hpp"
 #include "packfoam/core/Log.hpp"
 #include "packfoam/foam/PoreMesh.hpp"
 
@@ -132,87 +133,28 @@ PoreSpace analysePoreSpace(const Packing& packing, std::array<bool, 3> wrap, int
 
 namespace {
 
-constexpr std::int32_t solidLabel = -2;
-constexpr std::int32_t unlabelled = -1;
-
-/// The 6-connected fluid regions of a voxel grid (wrapping on `wrap` axes): each voxel's region
-/// (solidLabel for solid), each region's size and whether it touches the low and high face
-/// along the flow.
-struct FluidRegions {
-    std::vector<std::int32_t> label;
-    std::vector<std::size_t> size;
-    std::vector<std::array<bool, 2>> touches;
+/// A point of a region and its clearance.
+struct Location {
+    Vec3 point;
+    double clearance = -std::numeric_limits<double>::infinity();
 };
 
-FluidRegions labelRegions(const VoxelGrid& grid, std::array<bool, 3> wrap, int flowAxis)
-{
-    const std::array<int, 3> n = grid.cells;
-    const std::size_t total = grid.cellCount();
-    FluidRegions r;
-    r.label.assign(total, unlabelled);
-    for (std::size_t c = 0; c < total; ++c)
-        if (grid.solid[c]) r.label[c] = solidLabel;
-    // Breadth-first search from every unlabelled voxel.
-    std::vector<std::size_t> queue;
-    for (std::size_t start = 0; start < total; ++start) {
-        if (r.label[start] != unlabelled) continue;
-        const auto id = static_cast<std::int32_t>(r.size.size());
-        r.size.push_back(0);
-        r.touches.push_back({false, false});
-        queue.assign(1, start);
-        r.label[start] = id;
-        for (std::size_t q = 0; q < queue.size(); ++q) {
-            const std::size_t v = queue[q];
-            std::array<int, 3> c{static_cast<int>(v % n[0]), static_cast<int>((v / n[0]) % n[1]),
-                                 static_cast<int>(v / (static_cast<std::size_t>(n[0]) * n[1]))};
-            ++r.size[id];
-            if (c[flowAxis] == 0) r.touches[id][0] = true;
-            if (c[flowAxis] == n[flowAxis] - 1) r.touches[id][1] = true;
-            for (int a = 0; a < 3; ++a)
-                for (int step : {-1, 1}) {
-                    std::array<int, 3> m = c;
-                    m[a] += step;
-                    if (m[a] < 0 || m[a] >= n[a]) {
-                        if (!wrap[a] || n[a] == 1) continue;
-                        m[a] = (m[a] + n[a]) % n[a];
-                    }
-                    const std::size_t u = grid.index(m[0], m[1], m[2]);
-                    if (r.label[u] != unlabelled) continue;
-                    r.label[u] = id;
-                    queue.push_back(u);
-                }
-        }
-    }
-    return r;
-}
-
-/// The largest region that touches both the inlet and the outlet face; -1 when none does.
-int percolatingRegion(const FluidRegions& regions)
-{
-    int chosen = -1;
-    for (std::size_t c = 0; c < regions.size.size(); ++c)
-        if (regions.touches[c][0] && regions.touches[c][1] &&
-            (chosen < 0 || regions.size[c] > regions.size[static_cast<std::size_t>(chosen)]))
-            chosen = static_cast<int>(c);
-    return chosen;
-}
-
-/// locationInMesh: among a deterministic sample of the region's voxel centres, each shifted by
-/// an odd fraction of a voxel so that it never lies on a background-mesh face, the one farthest
-/// from the solid and from the faces that do not wrap.
-void pickLocation(const VoxelGrid& grid, const Box& box, std::array<bool, 3> wrap, const FluidRegions& regions,
-                  int chosen, const ClearanceFunction& clearance, std::size_t maxCandidates, PoreSpace& result)
+/// The point snappyHexMesh is given for a region: among a deterministic sample of the region's
+/// voxel centres, each shifted by an odd fraction of a voxel so that it never lies on a
+/// background-mesh face, the one farthest from the solid and from the faces that do not wrap.
+/// `distance2` (squared cells to the solid) serves where there is no `clearance` function.
+Location widestPoint(const VoxelGrid& grid, const Box& box, std::array<bool, 3> wrap, const PoreClusters& regions,
+                     std::int32_t region, const ClearanceFunction& clearance, const std::vector<double>& distance2,
+                     std::size_t maxCandidates)
 {
     const std::array<int, 3> n = grid.cells;
     const double h = grid.spacing;
-    std::vector<double> distance2;
-    if (!clearance) distance2 = squaredDistanceToSolid(grid, wrap);
-    const std::size_t chosenSize = regions.size[static_cast<std::size_t>(chosen)];
-    const std::size_t stride = std::max<std::size_t>(1, chosenSize / std::max<std::size_t>(1, maxCandidates));
-    double bestClearance = -std::numeric_limits<double>::infinity();
+    const std::size_t regionSize = regions.size[static_cast<std::size_t>(region)];
+    const std::size_t stride = std::max<std::size_t>(1, regionSize / std::max<std::size_t>(1, maxCandidates));
+    Location best;
     std::size_t seen = 0;
     for (std::size_t v = 0; v < grid.cellCount(); ++v) {
-        if (regions.label[v] != chosen) continue;
+        if (regions.label[v] != region) continue;
         if (seen++ % stride != 0) continue;
         const int i = static_cast<int>(v % n[0]), j = static_cast<int>((v / n[0]) % n[1]),
                   k = static_cast<int>(v / (static_cast<std::size_t>(n[0]) * n[1]));
@@ -221,16 +163,9 @@ void pickLocation(const VoxelGrid& grid, const Box& box, std::array<bool, 3> wra
         double c = clearance ? clearance(p) : (std::sqrt(distance2[v]) - 0.5) * h;
         for (int a = 0; a < 3; ++a)
             if (!wrap[a]) c = std::min({c, p[a], box.length[a] - p[a]});
-        if (c > bestClearance) {
-            bestClearance = c;
-            result.location = p;
-        }
+        if (c > best.clearance) best = {p, c};
     }
-    result.clearance = bestClearance;
-    if (!(bestClearance > 0))
-        throw NumericalError("no point of the largest pore lies clear of the solid (clearance " +
-                             formatNumber(bestClearance) + "); the spheres may overlap everywhere, or the surface's "
-                             "pores are narrower than the voxels.");
+    return best;
 }
 
 } // namespace
@@ -246,24 +181,54 @@ PoreSpace analysePoreSpace(const VoxelGrid& grid, const Box& box, std::array<boo
     if (grid.solid.size() != total || total == 0)
         throw InputError("analysePoreSpace: the voxel grid holds " + std::to_string(grid.solid.size()) + " values for " +
                          std::to_string(total) + " cells.");
-    const FluidRegions regions = labelRegions(grid, wrap, flowAxis);
-    result.components = static_cast<int>(regions.size.size());
-    if (regions.size.empty())
+    // Face neighbours: what the castellated mesh's cells share, so what snappyHexMesh keeps.
+    const PoreClusters regions = labelPoreClusters(grid.cells, grid.solid, wrap, flowAxis, PoreConnectivity::Faces);
+    result.components = static_cast<int>(regions.count());
+    result.percolatingComponents = static_cast<int>(regions.percolatingCount());
+    if (regions.count() == 0)
         throw InputError("the solid leaves no pore space that a voxel of " + formatNumber(h) +
                          " resolves: there is nothing to mesh; check the radii in packing.csv or the surface.");
-    std::size_t fluid = 0;
-    for (std::size_t c : regions.size) fluid += c;
-    const int chosen = percolatingRegion(regions);
-    result.percolates = chosen >= 0;
-    if (chosen < 0)
-        throw InputError("the pore space does not connect the inlet to the outlet along the flow "
-                         "direction (" + std::to_string(regions.size.size()) + " separate fluid regions at voxel size " +
-                         formatNumber(h) + "): no flow is possible; choose another flowDirection, packing or surface.");
-    const std::size_t chosenSize = regions.size[static_cast<std::size_t>(chosen)];
+    const std::size_t fluid = regions.fluidCells();
+    const auto chosen = regions.largestPercolating();
+    result.percolates = chosen.has_value();
+    if (!chosen)
+        throw InputError("the pore space does not connect the inlet to the outlet along the flow direction (" +
+                         std::to_string(regions.count()) + " separate fluid regions at voxel size " + formatNumber(h) +
+                         (regions.throughWrap ? ", none joining its own image through the cyclic faces" : "") +
+                         "): no flow is possible; choose another flowDirection, packing or surface.");
+    const std::size_t chosenSize = regions.size[static_cast<std::size_t>(*chosen)];
     result.largestFraction = static_cast<double>(chosenSize) / fluid;
     result.pocketFraction = static_cast<double>(fluid - chosenSize) / total;
-    result.porosity = static_cast<double>(fluid) / static_cast<double>(total);
-    pickLocation(grid, box, wrap, regions, chosen, clearance, maxCandidates, result);
+    result.porosity = regions.porosity();
+    result.connectedPorosity = regions.connectedPorosity();
+    result.isolatedPorosity = regions.isolatedPorosity();
+    // A point in every percolating region, largest first: snappyHexMesh keeps the regions that
+    // hold one (locationsInMesh), so that no flow path is lost where the regions are apart.
+    std::vector<std::int32_t> order;
+    for (std::size_t c = 0; c < regions.count(); ++c)
+        if (regions.percolating[c]) order.push_back(static_cast<std::int32_t>(c));
+    std::stable_sort(order.begin(), order.end(), [&](std::int32_t a, std::int32_t b) {
+        return regions.size[static_cast<std::size_t>(a)] > regions.size[static_cast<std::size_t>(b)];
+    });
+    std::vector<double> distance2;
+    if (!clearance) distance2 = squaredDistanceToSolid(grid, wrap);
+    for (std::size_t r = 0; r < order.size(); ++r) {
+        if (result.locations.size() == maxMeshedRegions) {
+            result.unmeshedRegions = static_cast<int>(order.size() - r);
+            break;
+        }
+        const Location at = widestPoint(grid, box, wrap, regions, order[r], clearance, distance2, maxCandidates);
+        if (r == 0) {
+            if (!(at.clearance > 0))
+                throw NumericalError("no point of the largest pore lies clear of the solid (clearance " +
+                                     formatNumber(at.clearance) + "); the spheres may overlap everywhere, or the "
+                                     "surface's pores are narrower than the voxels.");
+            result.location = at.point;
+            result.clearance = at.clearance;
+        }
+        if (at.clearance > 0) result.locations.push_back(at.point);
+        else ++result.unmeshedRegions;
+    }
     return result;
 }
 

@@ -69,16 +69,20 @@ std::string formatReportMarkdown(const ReportSettings& settings, const std::vect
         md << "Reference: each case's own (listed below the table).\n\n";
     else
         md << "Reference: none given; errors are left blank.\n\n";
+    // The connected porosity (pores joining inlet and outlet) where some result carries it.
+    const bool connected =
+        std::any_of(rows.begin(), rows.end(), [](const ReportRow& r) { return r.connectedPorosity.has_value(); });
     md << "| case | method | resolution | cells | steps | wall time s | k m² | k mD | porosity | "
-       << (correlation ? "vs correlation" : "error") << " | converged |\n"
-       << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+       << (connected ? "connected porosity | " : "") << (correlation ? "vs correlation" : "error") << " | converged |\n"
+       << "|---|---|---|---|---|---|---|---|---|---|" << (connected ? "---|" : "") << "---|\n";
     bool perRowReference = false;
     for (const ReportRow& r : rows) {
         const auto err = r.relativeError();
         md << "| " << r.name << " | " << r.series << " | " << cell(r.resolution) << " | " << cell(r.cells, 6) << " | "
            << cell(r.steps, 6) << " | " << cell(r.wallTime, 3) << " | " << cell(r.permeability, 5) << " | "
            << cell(r.permeability ? std::optional<double>(milliDarcy(*r.permeability)) : std::nullopt, 5) << " | "
-           << cell(r.porosity, 4) << " | " << (err ? percent(*err) : std::string("–")) << " | " << status(r) << " |\n";
+           << cell(r.porosity, 4) << " | " << (connected ? cell(r.connectedPorosity, 4) + " | " : std::string())
+           << (err ? percent(*err) : std::string("–")) << " | " << status(r) << " |\n";
         if (r.reference && (!settings.reference || r.reference->permeability != settings.reference->permeability))
             perRowReference = true;
     }

@@ -2,10 +2,10 @@
 // through their face neighbours (6) or face and edge neighbours (18, the links of D3Q19),
 // wrapping on periodic axes. Along a walled axis a cluster percolates when it touches the first
 // and the last plane; along a periodic axis when it reaches its own image one or more periods
-// along (wrapping, found as Newman & Ziff 2001 find it: each cell carries its displacement
-// in periods from where its cluster was entered, and a link that joins two cells of one cluster
-// at different displacements closes a loop around the axis), so that a cluster touching both end
-// planes without joining through them does not count.
+// along, found as Newman & Ziff (Phys. Rev. E 64, 016706, 2001) find wrapping: each cell carries
+// its displacement in periods from where its cluster was entered, and a link that joins two
+// cells of one cluster at different displacements closes a loop around the axis. A cluster
+// touching both end planes without joining through them does not count.
 #pragma once
 
 #include <array>

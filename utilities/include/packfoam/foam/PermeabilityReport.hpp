@@ -75,6 +75,8 @@ struct ReportRow {
     std::optional<double> wallTime;   ///< [s]
     std::optional<double> permeability; ///< [m^2]
     std::optional<double> porosity;
+    /// Of the pores joining inlet and outlet (permeability.json's connectedPorosity, both solvers).
+    std::optional<double> connectedPorosity;
     std::optional<ReferenceValue> reference; ///< the row's own or the report's reference
     std::string note;
 

@@ -109,13 +109,25 @@ struct PoreSpace {
     std::array<int, 3> voxels{};       ///< grid size
     double voxelSize = 0;              ///< [same unit as the packing]
     int components = 0;                ///< connected fluid regions (6-connected; periodic wrap on cyclic axes)
-    double largestFraction = 0;        ///< fluid volume of the largest region / all fluid volume
-    double pocketFraction = 0;         ///< fluid volume outside the largest region / box volume
-    bool percolates = false;           ///< the largest region touches the inlet and the outlet face
-    Vec3 location;                     ///< chosen point: in the largest region, outside every sphere
+    /// Of them, those joining inlet and outlet: touching both faces, or along a cyclic flow
+    /// joining their own image through the cyclic faces (core/PoreClusters.hpp).
+    int percolatingComponents = 0;
+    double largestFraction = 0;        ///< fluid volume of the largest percolating region / all fluid volume
+    double pocketFraction = 0;         ///< fluid volume outside the largest percolating region / box volume
+    double connectedPorosity = 0;      ///< fluid voxels of the percolating regions / all voxels
+    double isolatedPorosity = 0;       ///< fluid voxels of the other regions / all voxels
+    bool percolates = false;           ///< some region joins inlet and outlet
+    Vec3 location;                     ///< chosen point: in the largest percolating region, outside every sphere
     double clearance = 0;              ///< distance from location to the nearest sphere or face
+    /// locationsInMesh: a point in each percolating region (largest first, `location` the first)
+    /// that has one clear of the solid, at most maxMeshedRegions.
+    std::vector<Vec3> locations;
+    int unmeshedRegions = 0;           ///< percolating regions left without a point (so not meshed)
     double porosity = 0;               ///< fluid voxels / all voxels (pockets included)
 };
+
+/// The most percolating regions poreMesh gives snappyHexMesh a point in (locationsInMesh).
+inline constexpr std::size_t maxMeshedRegions = 32;
 
 /// Distance from a point to the solid (negative inside); see analysePoreSpace.
 using ClearanceFunction = std::function<double(const Vec3&)>;
@@ -124,8 +136,9 @@ using ClearanceFunction = std::function<double(const Vec3&)>;
 Packing effectivePacking(const Packing& packing, const PoreMeshSettings& settings);
 
 /// Voxelises the box (about `resolution` voxels along the longest edge), labels the connected
-/// fluid regions and picks locationInMesh in the largest one at the point of largest clearance
-/// among a deterministic sample; `wrap` says which axes connect through periodic faces.
+/// fluid regions and picks locationInMesh in the largest one that percolates at the point of
+/// largest clearance among a deterministic sample, and such a point in every other percolating
+/// region (locationsInMesh); `wrap` says which axes connect through periodic faces.
 PoreSpace analysePoreSpace(const Packing& packing, std::array<bool, 3> wrap, int flowAxis, int resolution);
 
 /// The same on any voxelised solid `grid` covering `box` from the origin (cell centres at
@@ -155,7 +168,8 @@ struct CaseGeometry {
     double bodyForce = 1;       ///< kinematic pressure gradient, drive bodyForce
     double flowRateEstimate = 0;///< Kozeny-Carman guess, sets the absolute stopping tolerance
     int sphereRefinement = 3;
-    Vec3 locationInMesh;
+    Vec3 locationInMesh;                ///< in the largest percolating region
+    std::vector<Vec3> locationsInMesh;  ///< one in each percolating region, locationInMesh first
 };
 
 /// Computes the mesh box, cell counts, drive and the stopping scale for a packing.
