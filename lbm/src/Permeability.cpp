@@ -51,6 +51,29 @@ bool buffersContinueSample(const LbmSettings& s, const Packing* packing)
            s.sampleBuffers.value_or(packing && packing->box.periodic[static_cast<std::size_t>(s.solver.flowAxis)]);
 }
 
+/// Only the clusters joining inlet and outlet (through the wrap where the lattice wraps) carry
+/// flow: records the porosities and cluster counts in `r` and makes the other clusters solid,
+/// neither stored nor stepped. False, with r's note and k = 0, when none percolates. The labels
+/// are freed on return, before the lattice is allocated.
+bool keepConnectedPores(LatticeGeometry& geometry, int flow, PermeabilityResult& r)
+{
+    const PoreClusters clusters = findPoreClusters(geometry, flow);
+    r.porosity = clusters.porosity();
+    r.connectedPorosity = clusters.connectedPorosity();
+    r.isolatedPorosity = clusters.isolatedPorosity();
+    r.clusters = clusters.count();
+    r.percolatingClusters = clusters.percolatingCount();
+    if (r.percolatingClusters == 0) {
+        r.percolating = false;
+        r.note = "the pore space does not percolate along " + std::string(axisNames.name(flow)) + ": " +
+                 percolationFailure(clusters, geometry);
+        r.permeability = 0;
+        return false;
+    }
+    removeIsolatedPores(geometry, clusters);
+    return true;
+}
+
 /// Solves on a voxel grid; `packing` (may be null) gives the sphere surfaces and the d32.
 PermeabilityResult solveGrid(const VoxelGrid& grid, const Packing* packing, const LbmSettings& settings)
 {
@@ -81,22 +104,7 @@ PermeabilityResult solveGrid(const VoxelGrid& grid, const Packing* packing, cons
         warning("the packing is not periodic along " + std::string(axisNames.name(flow)) +
                 "; the body-force drive joins its two end faces as if it were (drive pressure does not).");
     LatticeGeometry geometry = LatticeGeometry::fromVoxels(grid, periodic);
-    // Only the clusters joining inlet and outlet (through the wrap where the lattice wraps)
-    // carry flow; the others are made solid, neither stored nor stepped.
-    const PoreClusters clusters = findPoreClusters(geometry, flow);
-    r.porosity = clusters.porosity();
-    r.connectedPorosity = clusters.connectedPorosity();
-    r.isolatedPorosity = clusters.isolatedPorosity();
-    r.clusters = clusters.count();
-    r.percolatingClusters = clusters.percolatingCount();
-    if (r.percolatingClusters == 0) {
-        r.percolating = false;
-        r.note = "the pore space does not percolate along " + std::string(axisNames.name(flow)) + ": " +
-                 percolationFailure(clusters, geometry);
-        r.permeability = 0;
-        return r;
-    }
-    removeIsolatedPores(geometry, clusters);
+    if (!keepConnectedPores(geometry, flow, r)) return r;
     if (packing && settings.interpolation) {
         geometry.wallCuts = computeWallCuts(*packing, geometry, grid.spacing);
         geometry.interpolation = *settings.interpolation;
