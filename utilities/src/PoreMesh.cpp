@@ -10,6 +10,21 @@ namespace packfoam::foam {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+/// The voxel porosity, connected and isolated, and the regions, where some pores are isolated.
+std::string porosityDetail(const Json& pores)
+{
+    if (!(pores.at("isolatedPorosity").get<double>() > 0)) return "";
+    return "; voxel porosity " + formatNumber(pores.at("porosity").get<double>(), 4) + " (connected " +
+           formatNumber(pores.at("connectedPorosity").get<double>(), 4) + ", isolated " +
+           formatNumber(pores.at("isolatedPorosity").get<double>(), 3) + "; " +
+           std::to_string(pores.at("percolatingClusters").get<int>()) + " of " +
+           std::to_string(pores.at("clusters").get<int>()) + " regions percolate)";
+}
+
+} // namespace
+
 void poreMesh(const PoreMeshOptions& options)
 {
     const fs::path caseDir = options.caseOptions.caseDir;
@@ -36,7 +51,7 @@ void poreMesh(const PoreMeshOptions& options)
          std::to_string(c["triangles"].get<std::size_t>()) + " triangles); drive " + c["drive"].get<std::string>() +
          "; locationInMesh (" + formatNumber(c["locationInMesh"][0].get<double>(), 4) + " " +
          formatNumber(c["locationInMesh"][1].get<double>(), 4) + " " + formatNumber(c["locationInMesh"][2].get<double>(), 4) +
-         "), clearance " + formatNumber(c["locationClearance"].get<double>(), 3));
+         "), clearance " + formatNumber(c["locationClearance"].get<double>(), 3) + porosityDetail(c["poreSpace"]));
     if (options.run) runPoreMeshing(caseDir, options.parallel);
     for (const auto& format : options.exports) exportMesh(caseDir, format);
 }
