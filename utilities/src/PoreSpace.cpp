@@ -1,11 +1,13 @@
 // The pore space of a packing or any voxelised solid: connected fluid regions (6-connected,
-// wrapping on cyclic axes, core/PoreClusters) and a locationInMesh in the largest region that
-// connects inlet to outlet (through the cyclic faces where the flow is cyclic), at the sampled
-// point farthest from the solid and the faces (snappyHexMesh keeps that region). Distances to a voxel solid: the exact squared distance transform of Felzenszwalb &
-// Huttenlocher (2012), one 1-D lower-envelope pass per axis.
+// wrapping on cyclic axes, core/PoreClusters), locationInMesh in the largest region that joins
+// inlet and outlet (through the cyclic faces where the flow is cyclic) at the sampled point
+// farthest from the solid and the faces, and such a point in every other percolating region
+// (locationsInMesh: snappyHexMesh keeps the regions holding one). Distances to a voxel solid:
+// the exact squared distance transform of Felzenszwalb & Huttenlocher (2012), one 1-D
+// lower-envelope pass per axis.
 #include "packfoam/core/Error.hpp"
-#include "packfoam/core/PoreClusters.hpp"
 #include "packfoam/core/Log.hpp"
+#include "packfoam/core/PoreClusters.hpp"
 #include "packfoam/foam/PoreMesh.hpp"
 
 #include <algorithm>
