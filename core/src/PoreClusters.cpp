@@ -40,12 +40,6 @@ std::optional<std::int32_t> PoreClusters::largestPercolating() const
     return best;
 }
 
-std::optional<std::int32_t> PoreClusters::largest() const
-{
-    if (size.empty()) return std::nullopt;
-    return static_cast<std::int32_t>(std::max_element(size.begin(), size.end()) - size.begin());
-}
-
 PoreClusters labelPoreClusters(std::array<int, 3> n, const std::vector<std::uint8_t>& solid, std::array<bool, 3> periodic,
                                int axis, PoreConnectivity connectivity)
 {

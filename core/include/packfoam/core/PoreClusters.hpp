@@ -43,8 +43,6 @@ struct PoreClusters {
     double isolatedPorosity() const { return fraction(fluidCells() - connectedCells()); }
     /// The percolating cluster with the most cells; nullopt when none percolates.
     std::optional<std::int32_t> largestPercolating() const;
-    /// The cluster with the most cells; nullopt without fluid.
-    std::optional<std::int32_t> largest() const;
 
 private:
     double fraction(std::size_t cells) const
