@@ -1,9 +1,11 @@
 // lbmPermeability's run: the solid on its voxel grid (packing, voxel image or closed STL
 // surface), a forcing for the Stokes regime, the solve, and its files and messages. Darcy
-// permeability k = nu U / F (lattice) times dx^2 (Units); Kozeny-Carman (Carman 1937) estimates
-// k only to pick the force; after the flow, the conduction solve on the same lattice gives the
-// formation factor (Conduction.cpp). The settings are read in LbmSettings.cpp, the result files written
-// in ResultFiles.cpp, checkpoints in Checkpoint.cpp and Ctrl-C caught in Interrupt.cpp.
+// permeability k = nu U / F (lattice) times dx^2 (Units); only the pore clusters that join inlet
+// and outlet are stepped (the isolated ones are made solid); Kozeny-Carman (Carman 1937) on
+// their porosity estimates k only to pick the force; after the flow, the conduction solve on the
+// same lattice gives the formation factor (Conduction.cpp). The settings are read in
+// LbmSettings.cpp, the result files written in ResultFiles.cpp, checkpoints in Checkpoint.cpp and
+// Ctrl-C caught in Interrupt.cpp.
 #include "packfoam/lbm/Permeability.hpp"
 
 #include "Checkpoint.hpp"
@@ -51,6 +53,29 @@ bool buffersContinueSample(const LbmSettings& s, const Packing* packing)
            s.sampleBuffers.value_or(packing && packing->box.periodic[static_cast<std::size_t>(s.solver.flowAxis)]);
 }
 
+/// Only the clusters joining inlet and outlet (through the wrap where the lattice wraps) carry
+/// flow: records the porosities and cluster counts in `r` and makes the other clusters solid,
+/// neither stored nor stepped. False, with r's note and k = 0, when none percolates. The labels
+/// are freed on return, before the lattice is allocated.
+bool keepConnectedPores(LatticeGeometry& geometry, int flow, PermeabilityResult& r)
+{
+    const PoreClusters clusters = findPoreClusters(geometry, flow);
+    r.porosity = clusters.porosity();
+    r.connectedPorosity = clusters.connectedPorosity();
+    r.isolatedPorosity = clusters.isolatedPorosity();
+    r.clusters = clusters.count();
+    r.percolatingClusters = clusters.percolatingCount();
+    if (r.percolatingClusters == 0) {
+        r.percolating = false;
+        r.note = "the pore space does not percolate along " + std::string(axisNames.name(flow)) + ": " +
+                 percolationFailure(clusters, geometry);
+        r.permeability = 0;
+        return false;
+    }
+    removeIsolatedPores(geometry, clusters);
+    return true;
+}
+
 /// Solves on a voxel grid; `packing` (may be null) gives the sphere surfaces and the d32.
 PermeabilityResult solveGrid(const VoxelGrid& grid, const Packing* packing, const LbmSettings& settings)
 {
@@ -68,27 +93,25 @@ PermeabilityResult solveGrid(const VoxelGrid& grid, const Packing* packing, cons
     checkSolvable(grid, packing, settings);
     const int flow = settings.solver.flowAxis;
     const bool pressure = settings.solver.drive == Drive::Pressure;
+    SolverSettings solver = settings.solver;
+    if (pressure && settings.buffer > 0)
+        solver.buffer = std::max(1, static_cast<int>(std::lround(settings.buffer * grid.cells[flow])));
     std::array<bool, 3> periodic{};
     // Along the flow the lattice is periodic for the body force and, for the pressure drive, where
-    // the buffers continue the sample: the solver then wraps its layers into them (Solver.hpp).
+    // buffers continue the sample: the solver then wraps its layers into them (Solver.hpp).
+    // Without buffers the density planes sit on the sample's faces and nothing wraps.
     for (int a = 0; a < 3; ++a)
-        periodic[a] = a == flow ? !pressure || buffersContinueSample(settings, packing) : !settings.wallSides;
+        periodic[a] = a == flow ? !pressure || (solver.buffer > 0 && buffersContinueSample(settings, packing))
+                                : !settings.wallSides;
     if (!pressure && packing && !packing->box.periodic[flow])
         warning("the packing is not periodic along " + std::string(axisNames.name(flow)) +
                 "; the body-force drive joins its two end faces as if it were (drive pressure does not).");
     LatticeGeometry geometry = LatticeGeometry::fromVoxels(grid, periodic);
-    r.porosity = geometry.porosity();
-    if (auto why = findPercolationFailure(geometry, flow)) {
-        r.percolating = false;
-        r.note = "the pore space does not percolate along " + std::string(axisNames.name(flow)) + ": " + *why;
-        r.permeability = 0;
-        return r;
-    }
+    if (!keepConnectedPores(geometry, flow, r)) return r;
     if (packing && settings.interpolation) {
         geometry.wallCuts = computeWallCuts(*packing, geometry, grid.spacing);
         geometry.interpolation = *settings.interpolation;
     }
-    SolverSettings solver = settings.solver;
     const double nu = units.latticeNu;
     double d = 0;
     if (packing) d = units.latticeLength(sauterDiameter(*packing));
@@ -98,19 +121,17 @@ PermeabilityResult solveGrid(const VoxelGrid& grid, const Packing* packing, cons
         solver.force = *settings.latticeForce;
     } else {
         // Pick F so that <u_pore> d / nu = reynolds, with k estimated by Kozeny-Carman.
-        const double eps = std::clamp(r.porosity, 0.05, 0.999);
+        const double eps = std::clamp(r.connectedPorosity, 0.05, 0.999);
         const double kEstimate = kozenyCarmanPermeability(eps, d);
         const double poreVelocity = std::min(settings.reynolds * nu / d, 1e-3);
         solver.force = poreVelocity * eps * nu / kEstimate;
     }
     solver.keepFields = settings.writeFields;
-    if (pressure && settings.buffer > 0)
-        solver.buffer = std::max(1, static_cast<int>(std::lround(settings.buffer * grid.cells[flow])));
     r.lattice = solveLatticePermeability(geometry, solver);
     r.permeability = units.physPermeability(r.lattice.latticePermeability);
     for (int a = 0; a < 3; ++a) // k_a,flow = nu U_a / F (Darcy's law as a tensor, PermeabilityTensor.hpp)
         r.tensorColumn[a] = units.physPermeability(nu * r.lattice.superficialVelocityVector[a] / r.lattice.pressureGradient);
-    r.reynolds = r.lattice.superficialVelocity / r.porosity * d / nu;
+    r.reynolds = r.lattice.superficialVelocity / r.connectedPorosity * d / nu;
     // After the flow, whose populations are released by now: the conduction solve's few doubles
     // per fluid cell stay below them, so the run's peak memory is the LBM's (Preflight.cpp).
     if (settings.conduction && !r.lattice.interrupted) {
@@ -122,6 +143,7 @@ PermeabilityResult solveGrid(const VoxelGrid& grid, const Packing* packing, cons
                     " iterations at relative residual " + formatNumber(r.conduction->relativeResidual, 3) +
                     " (tolerance " + formatNumber(conduction.tolerance, 3) + "); the formation factor is marked not converged.");
     }
+    if (settings.writeFields) r.latticeSolid = std::move(geometry.solid);
     return r;
 }
 
@@ -239,6 +261,15 @@ Solid readSolid(const CaseOptions& options, const Dictionary& dict, const LbmSet
     return solid;
 }
 
+/// The connected and isolated porosity for the log line, where some pores are isolated.
+std::string porosityDetail(const PermeabilityResult& r)
+{
+    if (r.isolatedPorosity <= 0) return "";
+    return " (connected " + formatNumber(r.connectedPorosity, 4) + ", isolated " + formatNumber(r.isolatedPorosity, 4) +
+           " made solid; " + std::to_string(r.percolatingClusters) + " of " + std::to_string(r.clusters) +
+           " fluid clusters percolate)";
+}
+
 /// Warns about a result that is not a converged permeability; `checkpoint`: where an interrupted
 /// run's state went, nullopt for a run of flowDirection all (which keeps none).
 void warnUnlessConverged(const PermeabilityResult& result, const std::optional<std::filesystem::path>& checkpoint)
@@ -340,7 +371,7 @@ RunOutcome runLbmPermeability(const CaseOptions& options, bool restart, const Su
     writeJson(out / "permeability.json", json);
     if (result.lattice.converged) std::filesystem::remove(checkpoint);
     info("permeability " + formatNumber(result.permeability, 5) + " m^2 (" + formatNumber(milliDarcy(result.permeability), 5) +
-         " mD), porosity " + formatNumber(result.porosity, 4) +
+         " mD), porosity " + formatNumber(result.porosity, 4) + porosityDetail(result) +
          ", Re " + formatNumber(result.reynolds, 3) + ", Mach " + formatNumber(result.lattice.mach, 3) + ", " +
          formatNumber(result.lattice.mlups, 4) + " MLUPS, " + formatNumber(result.lattice.wallTime, 3) + " s" +
          (result.conduction ? ", formation factor " + formatNumber(result.conduction->formationFactor, 5) + " (" +

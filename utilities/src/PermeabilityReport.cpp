@@ -190,6 +190,7 @@ ReportRow rowFromJson(const Json& j, const std::string& name, const fs::path& fi
     r.permeability = numberOf(j, "permeability");
     r.porosity = numberOf(j, "porosity");
     r.formationFactor = numberOf(j, "formationFactor");
+    r.connectedPorosity = numberOf(j, "connectedPorosity");
     r.wallTime = numberOf(j, "wallTime");
     r.cells = numberOf(j, "cells");
     r.resolution = numberOf(j, "resolution");
@@ -307,6 +308,7 @@ Json writePermeabilityReport(const ReportSettings& settings)
         put("permeability", r.permeability);
         put("porosity", r.porosity);
         put("formationFactor", r.formationFactor);
+        put("connectedPorosity", r.connectedPorosity);
         if (r.reference) e["reference"] = r.reference->permeability;
         put("relativeError", r.relativeError());
         if (!r.note.empty()) e["note"] = r.note;

@@ -87,6 +87,8 @@ struct ReportRow {
     std::optional<double> permeability; ///< [m^2]
     std::optional<double> porosity;
     std::optional<double> formationFactor; ///< lbmPermeability's conduction solve, where it ran
+    /// Of the pores joining inlet and outlet (permeability.json's connectedPorosity, both solvers).
+    std::optional<double> connectedPorosity;
     std::optional<ReferenceValue> reference; ///< the row's own or the report's reference
     std::string note;
     /// A run of the three axes: its tensor (then `permeability` is the mean of its diagonal).
