@@ -24,6 +24,7 @@ find_package(OpenMP REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(TIFF 4.5 REQUIRED) # TIFFOpenExt: per-file error handlers
 
 add_library(packfoam_warnings INTERFACE)
 target_compile_options(packfoam_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow

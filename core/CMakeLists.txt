@@ -1,4 +1,5 @@
-# packfoam::core — the shared vocabulary: Packing, Dictionary, atomic files, JSON, logging, CLI.
+# packfoam::core — the shared vocabulary: Packing, Dictionary, atomic files, JSON, logging, CLI,
+# voxel images (libtiff for TIFF stacks, private).
 add_library(packfoam_core
   src/AppArgs.cpp
   src/AtomicFile.cpp
@@ -11,6 +12,7 @@ add_library(packfoam_core
   src/Packing.cpp
   src/PoreSpaceMeasures.cpp
   src/Voxeliser.cpp
+  src/VoxelImage.cpp
   src/StlReader.cpp
   src/StlWriter.cpp
   src/VtkWriter.cpp
@@ -19,5 +21,5 @@ add_library(packfoam::core ALIAS packfoam_core)
 target_include_directories(packfoam_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(packfoam_core
   PUBLIC nlohmann_json::nlohmann_json CLI11::CLI11
-  PRIVATE packfoam_warnings)
+  PRIVATE TIFF::TIFF packfoam_warnings)
 target_compile_definitions(packfoam_core PUBLIC PACKFOAM_VERSION="${PROJECT_VERSION}")

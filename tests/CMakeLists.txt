@@ -29,6 +29,7 @@ function(packfoam_add_tests folder)
 endfunction()
 
 packfoam_add_tests(core LIBS packfoam::core)
+target_link_libraries(VoxelImageTest PRIVATE TIFF::TIFF) # writes its own TIFF stacks to read
 packfoam_add_tests(generator LIBS packfoam::generator)
 packfoam_add_tests(generator/validation LIBS packfoam::generator LABEL validation)
 packfoam_add_tests(pores LIBS packfoam::pores)

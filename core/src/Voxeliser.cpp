@@ -1,18 +1,14 @@
 // Voxelisation of sphere packings: cell-centre test against each sphere and its periodic
-// images, looping only over the cells of each sphere's bounding box; supersampled fractions;
-// voxel images from raw bytes or from VTK XML ImageData ("VTK File Formats", appended raw).
+// images, looping only over the cells of each sphere's bounding box; supersampled fractions.
+// Voxel images are read in VoxelImage.cpp.
 #include "packfoam/core/Voxeliser.hpp"
 
-#include "packfoam/core/AtomicFile.hpp"
 #include "packfoam/core/Error.hpp"
 #include "packfoam/core/Log.hpp"
 
 #include <algorithm>
 #include <bit>
-#include <charconv>
 #include <cmath>
-#include <cstring>
-#include <sstream>
 #include <string>
 
 namespace packfoam {
@@ -152,119 +148,6 @@ std::vector<float> solidFraction(const Packing& packing, const VoxelGrid& grid, 
         fraction[cell] = static_cast<float>(inside) / static_cast<float>(points);
     }
     return fraction;
-}
-
-namespace {
-
-/// A grid of the given cells and spacing; InputError naming `file` when either is not positive.
-VoxelGrid emptyGrid(const std::filesystem::path& file, std::array<int, 3> cells, double spacing)
-{
-    double total = 1;
-    for (int a = 0; a < 3; ++a) {
-        if (cells[a] < 1)
-            throw InputError(file.string() + ": voxel image dimension " + std::to_string(cells[a]) +
-                             " is not allowed; every dimension must be at least 1.");
-        total *= cells[a];
-    }
-    if (total > 2147483647.0)
-        throw InputError(file.string() + ": voxel image of " + formatNumber(total, 4) + " cells is larger than 2^31.");
-    if (!(spacing > 0) || !std::isfinite(spacing))
-        throw InputError(file.string() + ": voxel size " + formatNumber(spacing) + " is not allowed; it must be > 0 [m].");
-    VoxelGrid grid;
-    grid.cells = cells;
-    grid.spacing = spacing;
-    return grid;
-}
-
-/// The value of attribute `name` in the first tag that starts with `tag` and contains `must`.
-std::string attribute(const std::string& xml, const std::string& tag, const std::string& name, const std::string& must = "")
-{
-    std::size_t at = 0;
-    while ((at = xml.find(tag, at)) != std::string::npos) {
-        const std::size_t end = xml.find('>', at);
-        const std::string t = xml.substr(at, end - at);
-        at = end;
-        if (!must.empty() && t.find(must) == std::string::npos) continue;
-        const std::size_t a = t.find(" " + name + "=\"");
-        if (a == std::string::npos) return "";
-        const std::size_t v = a + name.size() + 3;
-        return t.substr(v, t.find('"', v) - v);
-    }
-    return "";
-}
-
-} // namespace
-
-VoxelGrid readRawVoxels(const std::filesystem::path& file, std::array<int, 3> cells, double spacing)
-{
-    VoxelGrid grid = emptyGrid(file, cells, spacing);
-    const std::string bytes = readTextFile(file);
-    if (bytes.size() != grid.cellCount())
-        throw InputError(file.string() + ": raw voxel image has " + std::to_string(bytes.size()) + " bytes but dims (" +
-                         std::to_string(cells[0]) + " " + std::to_string(cells[1]) + " " + std::to_string(cells[2]) +
-                         ") need " + std::to_string(grid.cellCount()) + " (one UInt8 per voxel); fix dims or the file.");
-    grid.solid.resize(bytes.size());
-    for (std::size_t c = 0; c < bytes.size(); ++c) grid.solid[c] = bytes[c] != 0 ? 1 : 0;
-    return grid;
-}
-
-VoxelGrid readVtiVoxels(const std::filesystem::path& file, const std::string& arrayName)
-{
-    const std::string data = readTextFile(file);
-    const std::size_t appended = data.find("<AppendedData");
-    const std::string where = file.string() + ": ";
-    if (data.find("<ImageData") == std::string::npos || appended == std::string::npos)
-        throw InputError(where + "not a VTK XML ImageData file with appended data; write it with packSpheres "
-                                 "(voxels N;) or give a raw image with dims and voxelSize.");
-    const std::string xml = data.substr(0, appended + 200);
-    if (xml.find("compressor=") != std::string::npos || attribute(xml, "<AppendedData", "encoding") != "raw")
-        throw InputError(where + "compressed or base64 appended data is not supported; save it uncompressed, raw.");
-    std::istringstream extent(attribute(xml, "<ImageData", "WholeExtent"));
-    std::istringstream spacing(attribute(xml, "<ImageData", "Spacing"));
-    std::array<int, 6> e{};
-    std::array<double, 3> h{};
-    for (int& v : e) extent >> v;
-    for (double& v : h) spacing >> v;
-    if (!extent || !spacing)
-        throw InputError(where + "ImageData has no readable WholeExtent and Spacing.");
-    if (std::abs(h[1] - h[0]) > 1e-9 * h[0] || std::abs(h[2] - h[0]) > 1e-9 * h[0])
-        throw InputError(where + "voxels of " + formatNumber(h[0]) + " x " + formatNumber(h[1]) + " x " +
-                         formatNumber(h[2]) + " m are not cubic; the lattice needs cubic cells.");
-    VoxelGrid grid = emptyGrid(file, {e[1] - e[0], e[3] - e[2], e[5] - e[4]}, h[0]);
-    const std::string tag = "Name=\"" + arrayName + "\"";
-    const std::string type = attribute(xml, "<DataArray", "type", tag);
-    if (type.empty())
-        throw InputError(where + "no cell array named '" + arrayName + "'; the lattice reads a UInt8 array '" +
-                         arrayName + "' (0 fluid, else solid).");
-    if (type != "UInt8")
-        throw InputError(where + "cell array '" + arrayName + "' is " + type + "; UInt8 (0 fluid, else solid) is required.");
-    const std::string offsetText = attribute(xml, "<DataArray", "offset", tag);
-    std::size_t offset = 0;
-    const auto [end, ec] = std::from_chars(offsetText.data(), offsetText.data() + offsetText.size(), offset);
-    if (offsetText.empty() || ec != std::errc() || end != offsetText.data() + offsetText.size())
-        throw InputError(where + "cell array '" + arrayName + "' has no readable offset (found '" + offsetText +
-                         "'); save the image with raw appended data (format=\"appended\" offset=\"N\").");
-    const bool wide = attribute(xml, "<VTKFile", "header_type") != "UInt32";
-    const std::size_t headerBytes = wide ? 8 : 4;
-    const std::size_t underscore = data.find('_', appended);
-    // Sizes compared by subtraction: a huge offset or count must not wrap around.
-    if (underscore == std::string::npos || offset > data.size() - underscore - 1 ||
-        headerBytes > data.size() - underscore - 1 - offset)
-        throw InputError(where + "the appended data is cut short.");
-    const std::size_t start = underscore + 1 + offset;
-    std::uint64_t count = 0;
-    if (wide) std::memcpy(&count, data.data() + start, 8);
-    else {
-        std::uint32_t c32 = 0;
-        std::memcpy(&c32, data.data() + start, 4);
-        count = c32;
-    }
-    if (count != grid.cellCount() || count > data.size() - start - headerBytes)
-        throw InputError(where + "cell array '" + arrayName + "' holds " + std::to_string(count) + " bytes; " +
-                         std::to_string(grid.cellCount()) + " cells need one each.");
-    grid.solid.resize(grid.cellCount());
-    for (std::size_t c = 0; c < grid.cellCount(); ++c) grid.solid[c] = data[start + headerBytes + c] != 0 ? 1 : 0;
-    return grid;
 }
 
 } // namespace packfoam

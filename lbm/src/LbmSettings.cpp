@@ -17,29 +17,17 @@ void readSolid(const Dictionary& d, LbmSettings& s)
 {
     // packing: word or "string"; the packing CSV relative to the case; default constant/packing.csv.
     if (auto p = d.findWord("packing")) s.packing = *p;
-    // image: word or "string"; a voxel image instead of the packing, relative to the case:
-    // a .vti (VTK XML ImageData, raw appended, UInt8 cell array "solid", as packSpheres writes
-    // with `voxels N;`) or raw bytes (any other name: one UInt8 per voxel, x fastest, 0 fluid,
-    // else solid) with `dims (nx ny nz);` and `voxelSize` [m]. No default.
+    // image: word or "string"; a voxel image instead of the packing, relative to the case; its
+    // extension gives the format: .mhd/.mha (MetaImage), .tif/.tiff (TIFF stack, one page per z
+    // layer), .vti (VTK XML ImageData, cell array "solid", as packSpheres writes with `voxels N;`),
+    // anything else raw bytes. Its keys (dims, voxelSize, dataType, byteOrder, headerBytes and the
+    // labels solidValues, fluidValues, solidAbove, solidBelow) are read and documented in
+    // core/src/VoxelImage.cpp (readVoxelImageOptions). No default.
     if (auto image = d.findWord("image")) {
         if (d.found("packing"))
             d.fail("image", "and packing are both given; keep one: the packing CSV or the voxel image.");
         s.image = *image;
-        if (s.image->extension() != ".vti") {
-            // dims: list of 3 integers >= 1; the raw image's voxels along x, y, z; required for raw.
-            if (!d.found("dims"))
-                d.fail("image", "\"" + *image + "\" is read as raw bytes and needs dims (nx ny nz) and voxelSize [m]; "
-                                "add them, or give a .vti file.");
-            const auto dims = d.getScalarList("dims", 3);
-            for (int a = 0; a < 3; ++a) {
-                if (dims[a] < 1 || dims[a] != std::floor(dims[a]) || dims[a] > 4096)
-                    d.fail("dims", "(" + formatNumber(dims[0]) + " " + formatNumber(dims[1]) + " " + formatNumber(dims[2]) +
-                                       ") is not allowed; give three whole numbers from 1 to 4096.");
-                s.imageCells[a] = static_cast<int>(dims[a]);
-            }
-            // voxelSize: > 0 [m]; the edge of one cubic voxel of a raw image; required for raw.
-            s.voxelSize = d.getScalar("voxelSize", Range::positive());
-        }
+        s.imageOptions = readVoxelImageOptions(d, *s.image);
         if (d.found("resolution"))
             warning(d.where("resolution") + ": resolution is ignored: the image sets the lattice, one node per voxel.");
     }
@@ -165,7 +153,8 @@ LbmSettings readLbmSettings(const Dictionary& d)
     readWalls(d, s);
     readCollision(d, s);
     readRun(d, s);
-    d.warnUnused({"packing", "image", "dims", "voxelSize", "surface", "bounds", "boundary", "resolution", "flowDirection", "sides", "drive", "buffer", "buffers",
+    d.warnUnused({"packing", "image", "dims", "voxelSize", "dataType", "byteOrder", "headerBytes", "solidValues",
+                  "fluidValues", "solidAbove", "solidBelow", "surface", "bounds", "boundary", "resolution", "flowDirection", "sides", "drive", "buffer", "buffers",
                   "collision", "tau", "magic", "precision", "tolerance", "maxSteps", "checkInterval", "paperCriterion", "reynolds", "latticeForce", "writeFields"});
     return s;
 }

@@ -11,6 +11,7 @@
 #include "packfoam/core/PoreSpaceMeasures.hpp"
 #include "packfoam/core/Error.hpp"
 #include "packfoam/core/Log.hpp"
+#include "packfoam/core/VoxelImage.hpp"
 #include "packfoam/core/Voxeliser.hpp"
 #include "packfoam/lbm/Preflight.hpp"
 #include "packfoam/lbm/Units.hpp"
@@ -147,7 +148,7 @@ Solid readSolid(const CaseOptions& options, const Dictionary& dict, const LbmSet
     VoxelGrid& grid = solid.grid;
     if (settings.image) {
         const std::filesystem::path file = inCase(*settings.image);
-        grid = file.extension() == ".vti" ? readVtiVoxels(file) : readRawVoxels(file, settings.imageCells, settings.voxelSize);
+        grid = readVoxelImage(file, settings.imageOptions);
         solid.memory = checkBoxMemory({}, grid.cells, grid.porosity(), false, settings, dict, restart);
         info("lbmPermeability: image " + file.string() + ", " + std::to_string(grid.cells[0]) + " x " +
              std::to_string(grid.cells[1]) + " x " + std::to_string(grid.cells[2]) + " voxels of " +

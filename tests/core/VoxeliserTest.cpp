@@ -1,11 +1,8 @@
 // Tests of core/src/Voxeliser.cpp: cell-centre voxelisation against hand-counted cells,
-// periodic images across faces, walled faces without images, supersampled solid fractions,
-// voxel images read back from raw bytes and from .vti (written by VtkWriter).
+// periodic images across faces, walled faces without images, supersampled solid fractions.
 #include "packfoam/core/Voxeliser.hpp"
 
-#include "packfoam/core/AtomicFile.hpp"
 #include "packfoam/core/Error.hpp"
-#include "packfoam/core/VtkWriter.hpp"
 
 #include <gtest/gtest.h>
 
@@ -127,43 +124,4 @@ TEST(Voxeliser, BadArgumentsAreRefused)
     EXPECT_THROW(voxelise(p, 0), InputError);
     EXPECT_THROW(solidFraction(p, voxelise(p, 4), 0), InputError);
     EXPECT_THROW(solidFraction(p, voxelise(p, 4), 7), InputError);
-}
-
-TEST(VoxelImage, VtiRoundTrip)
-{
-    const VoxelGrid grid = voxelise(cube(1e-3, true, {{{3e-4, 5e-4, 6e-4}, 2.5e-4}}), 10);
-    const auto file = test::scratchFile("voxels", "voxels.vti");
-    std::vector<float> other(grid.cellCount(), 1.5f);
-    writeVti(file, grid.cells, {grid.spacing, grid.spacing, grid.spacing}, {0, 0, 0},
-             {VtkArray{"other", 1, other}, VtkArray{"solid", 1, grid.solid}});
-    const VoxelGrid back = readVtiVoxels(file);
-    EXPECT_EQ(back.cells, grid.cells);
-    EXPECT_DOUBLE_EQ(back.spacing, grid.spacing);
-    EXPECT_EQ(back.solid, grid.solid);
-    EXPECT_GT(std::accumulate(back.solid.begin(), back.solid.end(), 0), 0);
-    EXPECT_THROW(readVtiVoxels(file, "missing"), InputError);
-    EXPECT_THROW(readVtiVoxels(file, "other"), InputError); // Float32, not UInt8
-    std::filesystem::remove(file);
-}
-
-TEST(VoxelImage, RawNeedsMatchingDims)
-{
-    const auto file = test::scratchFile("voxels", "voxels.raw");
-    std::string bytes(4 * 3 * 2, '\0');
-    bytes[1] = 1;                 // cell (1, 0, 0)
-    bytes[4 * 3 + 2] = char(255); // cell (2, 0, 1)
-    writeTextFile(file, bytes);
-    const VoxelGrid grid = readRawVoxels(file, {4, 3, 2}, 1e-5);
-    EXPECT_EQ(grid.solid[grid.index(1, 0, 0)], 1);
-    EXPECT_EQ(grid.solid[grid.index(2, 0, 1)], 1);
-    EXPECT_EQ(std::accumulate(grid.solid.begin(), grid.solid.end(), 0), 2);
-    try {
-        readRawVoxels(file, {4, 3, 3}, 1e-5);
-        FAIL() << "wrong dims accepted";
-    } catch (const InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("dims"), std::string::npos) << e.what();
-    }
-    EXPECT_THROW(readRawVoxels(file, {4, 3, 2}, 0), InputError);
-    EXPECT_THROW(readRawVoxels(test::scratchFile("voxels", "absent.raw"), {4, 3, 2}, 1e-5), IoError);
-    std::filesystem::remove(file);
 }

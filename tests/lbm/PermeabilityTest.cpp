@@ -7,6 +7,7 @@
 #include "packfoam/core/Error.hpp"
 #include "packfoam/core/Json.hpp"
 #include "packfoam/core/Log.hpp"
+#include "packfoam/core/VoxelImage.hpp"
 #include "packfoam/core/Voxeliser.hpp"
 #include "packfoam/core/VtkWriter.hpp"
 
@@ -151,8 +152,8 @@ TEST(LbmSettings, DefaultsFollowTheDesign)
     EXPECT_EQ(*readLbmSettings(dict("boundary bouzidi;")).interpolation, WallInterpolation::Bouzidi);
     const LbmSettings raw = readLbmSettings(dict("image \"constant/pores.raw\"; dims (8 6 4); voxelSize 2e-6;"));
     ASSERT_TRUE(raw.image.has_value());
-    EXPECT_EQ(raw.imageCells, (std::array<int, 3>{8, 6, 4}));
-    EXPECT_DOUBLE_EQ(raw.voxelSize, 2e-6);
+    EXPECT_EQ(raw.imageOptions.raw.cells, (std::array<int, 3>{8, 6, 4}));
+    EXPECT_EQ(raw.imageOptions.voxelSize, std::optional<double>(2e-6));
     EXPECT_FALSE(raw.interpolation.has_value()); // an image has no surface: halfway
 }
 
@@ -175,6 +176,25 @@ TEST(Permeability, VoxelImageGivesThePackingsHalfwayResult)
     const Json j = readJson(dir / "postProcessing/lbmPermeability/permeability.json");
     EXPECT_NEAR(j["permeability"].get<double>() / fromPacking, 1, 1e-9);
     EXPECT_EQ(j["image"].get<std::string>(), "constant/voxels.vti");
+    // The same voxels as MetaImage and as a TIFF stack, 0/255 and inverted: the same k.
+    VoxelGrid image = grid;
+    for (auto& s : image.solid) s = s ? 0 : 255;
+    writeMetaImage(dir / "constant/voxels.mhd", image);
+    writeTextFile(dir / "system/lbmDict", "image \"constant/voxels.mhd\"; solidValues (0); fluidValues (255); " + common);
+    runLbmPermeability(options);
+    EXPECT_NEAR(readJson(dir / "postProcessing/lbmPermeability/permeability.json")["permeability"].get<double>() / fromPacking,
+                1, 1e-9);
+    writeTiffStack(dir / "constant/voxels.tif", grid);
+    writeTextFile(dir / "system/lbmDict", "image \"constant/voxels.tif\"; voxelSize " + formatNumber(grid.spacing, 17) +
+                                              "; " + common);
+    runLbmPermeability(options);
+    EXPECT_NEAR(readJson(dir / "postProcessing/lbmPermeability/permeability.json")["permeability"].get<double>() / fromPacking,
+                1, 1e-9);
+    // The inverted image under the default labels would be read with its grains as pores: refused.
+    writeTextFile(dir / "system/lbmDict", "image \"constant/voxels.mhd\"; fluidValues (0); solidValues (1); " + common);
+    const std::string e = test::errorOf<InputError>([&] { runLbmPermeability(options); });
+    EXPECT_NE(e.find("voxels.mhd"), std::string::npos) << e;
+    EXPECT_NE(e.find("255 ("), std::string::npos) << e;
     fs::remove_all(dir);
 }
 

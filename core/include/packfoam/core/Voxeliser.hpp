@@ -1,7 +1,7 @@
 // Voxelisation of a sphere packing on a uniform grid of cubic cells: a cell is solid when its
 // centre lies inside a sphere or one of its periodic images (the staircase geometry of the
-// lattice Boltzmann method, cf. Lin et al. 2022, Section 5), plus a supersampled solid fraction,
-// and voxel images read back: raw UInt8 with given dimensions, or VTK XML ImageData (.vti).
+// lattice Boltzmann method, cf. Lin et al. 2022, Section 5), plus a supersampled solid fraction
+// (voxel images are read and written by VoxelImage.hpp).
 #pragma once
 
 #include "packfoam/core/Packing.hpp"
@@ -48,13 +48,5 @@ VoxelGrid voxelise(const Packing& packing, int cellsAlongLongestEdge);
 /// placed points per cell (union of spheres and their periodic images). supersample in [1, 6];
 /// 1 reproduces grid.solid. Throws InputError otherwise.
 std::vector<float> solidFraction(const Packing& packing, const VoxelGrid& grid, int supersample);
-
-/// Reads a raw voxel image: cells[0]*cells[1]*cells[2] bytes, x fastest, 0 fluid, any other
-/// value solid. Throws IoError when unreadable, InputError when the size does not match.
-VoxelGrid readRawVoxels(const std::filesystem::path& file, std::array<int, 3> cells, double spacing);
-
-/// Reads the cell array `arrayName` (UInt8, 0 fluid, else solid) of a VTK XML ImageData file
-/// with raw appended data, as packSpheres writes constant/voxels.vti; cubic cells required.
-VoxelGrid readVtiVoxels(const std::filesystem::path& file, const std::string& arrayName = "solid");
 
 } // namespace packfoam

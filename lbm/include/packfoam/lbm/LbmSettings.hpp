@@ -5,6 +5,7 @@
 #include "packfoam/core/Dictionary.hpp"
 #include "packfoam/core/EnumNames.hpp"
 #include "packfoam/core/Vec3.hpp"
+#include "packfoam/core/VoxelImage.hpp"
 #include "packfoam/lbm/Solver.hpp"
 
 #include <array>
@@ -26,10 +27,9 @@ inline constexpr EnumNames<bool, 2> bufferFillNames{{{{true, "sample"}, {false, 
 /// Everything system/lbmDict says (see readLbmSettings for each key).
 struct LbmSettings {
     std::filesystem::path packing = "constant/packing.csv";
-    /// A voxel image instead of the packing (.vti, or raw bytes with imageCells/voxelSize).
+    /// A voxel image instead of the packing (.mhd, .tif, .vti or raw bytes) and how to read it.
     std::optional<std::filesystem::path> image;
-    std::array<int, 3> imageCells{0, 0, 0}; ///< dims of a raw image
-    double voxelSize = 0;                   ///< [m], raw image
+    VoxelImageOptions imageOptions;
     /// A closed STL surface as the solid instead of the packing (staircase walls).
     std::optional<std::filesystem::path> surface;
     Vec3 boundsLower, boundsUpper;          ///< the surface's box [m]

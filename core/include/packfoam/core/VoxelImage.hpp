@@ -1,0 +1,105 @@
+// Segmented voxel images (micro-CT) as a solid/fluid VoxelGrid: MetaImage (.mhd/.mha, Kitware's
+// MetaIO format), multi-page TIFF stacks (libtiff), VTK XML ImageData (.vti) and raw bytes with
+// the layout given; the values become solid or fluid by explicit labels. Writers for MetaImage
+// and TIFF beside VtkWriter's .vti.
+#pragma once
+
+#include "packfoam/core/Dictionary.hpp"
+#include "packfoam/core/EnumNames.hpp"
+#include "packfoam/core/Voxeliser.hpp"
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace packfoam {
+
+/// The type of one voxel value.
+enum class VoxelType { UInt8, Int8, UInt16, Int16, UInt32, Int32, Float32, Float64 };
+/// dataType words of a raw image (lbmDict `dataType`).
+inline constexpr EnumNames<VoxelType, 8> voxelTypeNames{{{{VoxelType::UInt8, "uint8"},
+                                                          {VoxelType::Int8, "int8"},
+                                                          {VoxelType::UInt16, "uint16"},
+                                                          {VoxelType::Int16, "int16"},
+                                                          {VoxelType::UInt32, "uint32"},
+                                                          {VoxelType::Int32, "int32"},
+                                                          {VoxelType::Float32, "float32"},
+                                                          {VoxelType::Float64, "float64"}}}};
+/// Bytes of one value of `type`.
+std::size_t voxelTypeBytes(VoxelType type);
+
+/// The byte order of multi-byte values.
+enum class ByteOrder { Little, Big };
+inline constexpr EnumNames<ByteOrder, 2> byteOrderNames{{{{ByteOrder::Little, "little"}, {ByteOrder::Big, "big"}}}};
+
+/// The image formats, told apart by the file's extension.
+enum class VoxelImageFormat { Vti, MetaImage, Tiff, Raw };
+/// .vti; .mhd or .mha; .tif or .tiff; anything else is raw bytes.
+VoxelImageFormat voxelImageFormat(const std::filesystem::path& file);
+/// The formats' words, as packDict `voxelFormats` lists the written ones.
+inline constexpr EnumNames<VoxelImageFormat, 4> voxelImageFormatNames{{{{VoxelImageFormat::Vti, "vti"},
+                                                                        {VoxelImageFormat::MetaImage, "mhd"},
+                                                                        {VoxelImageFormat::Tiff, "tiff"},
+                                                                        {VoxelImageFormat::Raw, "raw"}}}};
+
+/// Which values of an image are solid and which are fluid. Either the two lists (a value in
+/// neither is refused) or one threshold for a grey image (every value is one or the other).
+struct VoxelLabels {
+    std::vector<double> solidValues{1, 255}; ///< default: 0/1 and 0/255 binary images
+    std::vector<double> fluidValues{0};
+    std::optional<double> solidAbove;        ///< v > solidAbove is solid, the rest fluid
+    std::optional<double> solidBelow;        ///< v < solidBelow is solid, the rest fluid
+
+    /// 1 solid, 0 fluid, nothing when `value` is neither (or NaN).
+    std::optional<std::uint8_t> classify(double value) const;
+    /// "fluidValues (0) and solidValues (1 255)", or "solidAbove 1200", as the dictionary says it.
+    std::string describe() const;
+};
+
+/// The layout of a raw file; a MetaImage header or the TIFF tags say it for their own files.
+struct RawLayout {
+    std::array<int, 3> cells{0, 0, 0};
+    VoxelType type = VoxelType::UInt8;
+    ByteOrder byteOrder = ByteOrder::Little;
+    std::size_t headerBytes = 0; ///< bytes skipped at the start of the file
+};
+
+/// How to read an image: its labels, the raw layout (raw only) and the voxel size.
+struct VoxelImageOptions {
+    VoxelLabels labels;
+    RawLayout raw;
+    /// [m]; required for raw and TIFF (no reliable spacing in the file), replaces the spacing of
+    /// a .mhd or .vti header when given.
+    std::optional<double> voxelSize;
+};
+
+/// Reads the image keys of a tool's dictionary for the image `image` (its extension picks the
+/// format, hence which keys apply): dims, voxelSize, dataType, byteOrder, headerBytes,
+/// solidValues, fluidValues, solidAbove, solidBelow. Errors name file:line, key and the fix.
+VoxelImageOptions readVoxelImageOptions(const Dictionary& dict, const std::filesystem::path& image);
+/// Reads `file` in the format of its extension and labels every voxel solid (1) or fluid (0).
+/// Throws IoError when a file cannot be read, InputError (naming the file, the numbers and the
+/// fix) for a wrong size, an unsupported type or layout, or a value that is neither label.
+VoxelGrid readVoxelImage(const std::filesystem::path& file, const VoxelImageOptions& options);
+
+/// Reads a raw voxel image: cells[0]*cells[1]*cells[2] bytes, x fastest, 0 fluid, any other
+/// value solid. Throws IoError when unreadable, InputError when the size does not match.
+VoxelGrid readRawVoxels(const std::filesystem::path& file, std::array<int, 3> cells, double spacing);
+
+/// Reads the cell array `arrayName` (UInt8, 0 fluid, else solid) of a VTK XML ImageData file
+/// with raw appended data, as packSpheres writes constant/voxels.vti; cubic cells required.
+VoxelGrid readVtiVoxels(const std::filesystem::path& file, const std::string& arrayName = "solid");
+
+/// Writes `grid` as MetaImage: the header `mhd` and its data beside it (same name, .raw;
+/// MET_UCHAR, 1 solid, 0 fluid, ElementSpacing in metres). Each file is replaced atomically.
+void writeMetaImage(const std::filesystem::path& mhd, const VoxelGrid& grid);
+
+/// Writes `grid` as a multi-page TIFF, one 8-bit page per z layer (row j is y = j, column i is
+/// x = i), 1 solid, 0 fluid, the resolution tags set from the spacing. Replaced atomically.
+void writeTiffStack(const std::filesystem::path& file, const VoxelGrid& grid);
+
+} // namespace packfoam
