@@ -721,8 +721,12 @@ void writeMetaImage(const std::filesystem::path& mhd, const VoxelGrid& grid)
     writeFileAtomically(raw, [&](std::ostream& out) {
         out.write(reinterpret_cast<const char*>(grid.solid.data()), static_cast<std::streamsize>(grid.solid.size()));
     });
-    const std::string h = formatNumber(grid.spacing, 17);
-    const std::string c = formatNumber(grid.spacing / 2, 17);
+    const auto shortest = [](double x) { // the shortest text that reads back as x
+        std::array<char, 32> b{};
+        return std::string(b.data(), std::to_chars(b.data(), b.data() + b.size(), x).ptr);
+    };
+    const std::string h = shortest(grid.spacing);
+    const std::string c = shortest(grid.spacing / 2);
     std::ostringstream header;
     // Offset is the centre of the first voxel, so the cells cover the box from the origin.
     header << "ObjectType = Image\nNDims = 3\nBinaryData = True\nBinaryDataByteOrderMSB = False\n"

@@ -101,6 +101,25 @@ PackSettings readPackSettings(const Dictionary& d)
     }
     // voxels: write a voxel image with N cells along the longest edge; 8 <= N <= 2048.
     if (d.found("voxels")) s.voxels = static_cast<int>(d.getInt("voxels", Range::closed(8, 2048)));
+    // voxelFormats: a word or a list of words from vti | mhd | tiff; the files of the voxel image:
+    // constant/voxels.vti (VTK XML ImageData), constant/voxels.mhd with its data voxels.raw
+    // (MetaImage, MET_UCHAR), constant/voxels.tif (one 8-bit page per z layer); all 1 solid, 0
+    // fluid. Default (vti). Needs voxels.
+    if (d.found("voxelFormats")) {
+        if (!s.voxels) d.fail("voxelFormats", "is given without voxels; add voxels N; (cells along the longest edge) or remove it.");
+        const auto& v = d.values("voxelFormats");
+        const std::vector<DictValue> words = v.size() == 1 && v[0].isList() ? v[0].items : v;
+        s.voxelFormats.clear();
+        for (const DictValue& w : words) {
+            const auto format = voxelImageFormatNames.find(w.text);
+            if (!w.isWord() || !format || *format == VoxelImageFormat::Raw)
+                d.fail("voxelFormats", w.describe() + " is not an image format written; allowed: vti | mhd | tiff "
+                                       "(mhd writes its data as voxels.raw).");
+            if (std::find(s.voxelFormats.begin(), s.voxelFormats.end(), *format) == s.voxelFormats.end())
+                s.voxelFormats.push_back(*format);
+        }
+        if (s.voxelFormats.empty()) d.fail("voxelFormats", "is empty; list one or more of vti | mhd | tiff.");
+    }
     // stl: write constant/triSurface/packing.stl: yes | no | auto (default: yes unless it
     // would exceed 5e6 triangles, ~250 MB). stlRefinement: icosphere subdivisions 0..5
     // (20·4^n triangles per sphere); default 2.
@@ -117,7 +136,7 @@ PackSettings readPackSettings(const Dictionary& d)
     s.flowAxis = d.getChoice("flowDirection", {"x", "y", "z"}, "z")[0] - 'x';
 
     d.warnUnused({"scale", "domain", "periodic", "seed", "volumeFraction", "method", "radius", "position",
-                  "compactFilterCoeffs", "densifyCoeffs", "voxels", "stl", "stlRefinement", "poreNetwork",
+                  "compactFilterCoeffs", "densifyCoeffs", "voxels", "voxelFormats", "stl", "stlRefinement", "poreNetwork",
                   "flowDirection"});
     return s;
 }

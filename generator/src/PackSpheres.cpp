@@ -8,6 +8,7 @@
 #include "packfoam/core/Json.hpp"
 #include "packfoam/core/Log.hpp"
 #include "packfoam/core/StlWriter.hpp"
+#include "packfoam/core/VoxelImage.hpp"
 #include "packfoam/core/Voxeliser.hpp"
 #include "packfoam/core/VtkWriter.hpp"
 #include "packfoam/generator/OverlapCheck.hpp"
@@ -147,10 +148,27 @@ void packSpheres(const CaseOptions& options, const PoreNetworkSummary& poreNetwo
     writePackingCsv(dir / "constant/packing.csv", packing);
     writeVtpSpheres(dir / "constant/packing.vtp", packing);
     if (writeStl) writeStlBinary(dir / "constant/triSurface/packing.stl", surface, "packing");
+    std::string voxelFiles;
     if (voxels) {
         const double h = voxels->spacing;
-        writeVti(dir / "constant/voxels.vti", voxels->cells, {h, h, h}, {0, 0, 0},
-                 {VtkArray{"solid", 1, voxels->solid}});
+        for (VoxelImageFormat format : s.voxelFormats) {
+            switch (format) {
+            case VoxelImageFormat::Vti:
+                writeVti(dir / "constant/voxels.vti", voxels->cells, {h, h, h}, {0, 0, 0},
+                         {VtkArray{"solid", 1, voxels->solid}});
+                voxelFiles += ", constant/voxels.vti";
+                break;
+            case VoxelImageFormat::MetaImage:
+                writeMetaImage(dir / "constant/voxels.mhd", *voxels);
+                voxelFiles += ", constant/voxels.{mhd,raw}";
+                break;
+            case VoxelImageFormat::Tiff:
+                writeTiffStack(dir / "constant/voxels.tif", *voxels);
+                voxelFiles += ", constant/voxels.tif";
+                break;
+            case VoxelImageFormat::Raw: break; // refused by readPackSettings
+            }
+        }
     }
     writeJson(dir / "postProcessing/packSpheres/report.json", report);
     writeTextFile(dir / "postProcessing/packSpheres/report.md", markdown);
@@ -161,7 +179,7 @@ void packSpheres(const CaseOptions& options, const PoreNetworkSummary& poreNetwo
          + ", " + formatNumber(report["contacts"]["meanCoordinationGap5Percent"].get<double>(), 3) + " neighbours per sphere within a 5 % gap, "
          + formatNumber(secondsSince(start), 3) + " s");
     info("packSpheres: wrote constant/packing.{csv,vtp}" + std::string(writeStl ? ", constant/triSurface/packing.stl" : "")
-         + (voxels ? ", constant/voxels.vti" : "") + ", postProcessing/packSpheres/report.{json,md}");
+         + voxelFiles + ", postProcessing/packSpheres/report.{json,md}");
 }
 
 } // namespace packfoam

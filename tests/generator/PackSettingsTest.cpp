@@ -1,4 +1,4 @@
-// Tests of generator/src/PackSettings.cpp: the densifyCoeffs keys and their ranges.
+// Tests of generator/src/PackSettings.cpp: the densifyCoeffs keys and their ranges, voxelFormats.
 #include "packfoam/core/Dictionary.hpp"
 #include "packfoam/core/Error.hpp"
 #include "packfoam/generator/PackSettings.hpp"
@@ -38,4 +38,26 @@ TEST(PackSettings, DensifyCoeffsSetTheJammingCriterion)
         EXPECT_THAT(e.what(), ::testing::HasSubstr("jammingTolerance"));
     }
     EXPECT_THROW((void)settingsWith("densifyCoeffs { jammingWindow 3; }\n"), InputError);
+}
+
+TEST(PackSettings, VoxelFormatsPickTheImageFiles)
+{
+    EXPECT_EQ(settingsWith("voxels 16;\n").voxelFormats, std::vector<VoxelImageFormat>{VoxelImageFormat::Vti});
+    EXPECT_EQ(settingsWith("voxels 16;\nvoxelFormats (mhd tiff mhd);\n").voxelFormats,
+              (std::vector<VoxelImageFormat>{VoxelImageFormat::MetaImage, VoxelImageFormat::Tiff}));
+    EXPECT_EQ(settingsWith("voxels 16;\nvoxelFormats tiff;\n").voxelFormats,
+              std::vector<VoxelImageFormat>{VoxelImageFormat::Tiff});
+    const auto error = [](const std::string& text) {
+        try {
+            (void)settingsWith(text);
+        } catch (const InputError& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    const std::string raw = error("voxels 16;\nvoxelFormats (vti raw);\n");
+    EXPECT_THAT(raw, ::testing::HasSubstr("packDict:6: voxelFormats word 'raw'"));
+    EXPECT_THAT(raw, ::testing::HasSubstr("vti | mhd | tiff"));
+    EXPECT_THAT(error("voxelFormats (mhd);\n"), ::testing::HasSubstr("add voxels N;"));
+    EXPECT_THAT(error("voxels 16;\nvoxelFormats ();\n"), ::testing::HasSubstr("is empty"));
 }

@@ -5,6 +5,7 @@
 #include "packfoam/core/Error.hpp"
 #include "packfoam/core/Json.hpp"
 #include "packfoam/core/Packing.hpp"
+#include "packfoam/core/VoxelImage.hpp"
 #include "packfoam/generator/OverlapCheck.hpp"
 #include "packfoam/generator/PackSpheres.hpp"
 
@@ -63,6 +64,23 @@ TEST_F(PackSpheresCase, WritesEveryOutputAndHitsTheTarget)
     EXPECT_EQ(r["count"].get<std::size_t>(), p.spheres.size());
     EXPECT_NEAR(r["volumeFraction"]["realised"].get<double>(), p.volumeFraction(), 1e-12);
     EXPECT_EQ(r["position"]["x"]["slabSolidFraction"].size(), 20u);
+}
+
+TEST_F(PackSpheresCase, VoxelImageInEveryFormatReadsBackAlike)
+{
+    writeDict(test::smallPackDict(3, "voxels 16;\nvoxelFormats (vti mhd tiff);\n"));
+    run();
+    const VoxelGrid vti = readVtiVoxels(dir_ / "constant/voxels.vti");
+    EXPECT_GT(vti.porosity(), 0.5);
+    EXPECT_LT(vti.porosity(), 1);
+    EXPECT_EQ(fs::file_size(dir_ / "constant/voxels.raw"), vti.cellCount());
+    const VoxelGrid mhd = readVoxelImage(dir_ / "constant/voxels.mhd", {});
+    EXPECT_EQ(mhd.cells, vti.cells);
+    EXPECT_NEAR(mhd.spacing / vti.spacing, 1, 1e-12);
+    EXPECT_EQ(mhd.solid, vti.solid);
+    VoxelImageOptions tiff;
+    tiff.voxelSize = vti.spacing;
+    EXPECT_EQ(readVoxelImage(dir_ / "constant/voxels.tif", tiff).solid, vti.solid);
 }
 
 TEST_F(PackSpheresCase, TheSameSeedGivesTheSamePacking)

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "packfoam/core/Dictionary.hpp"
+#include "packfoam/core/VoxelImage.hpp"
 #include "packfoam/core/Packing.hpp"
 #include "packfoam/generator/PositionDensity.hpp"
 #include "packfoam/generator/SizeDistribution.hpp"
@@ -47,6 +48,8 @@ struct PackSettings {
     CompactFilterCoeffs compactFilter;
     DensifyCoeffs densify;
     std::optional<int> voxels;           ///< voxel image with this many cells along the longest edge
+    /// the voxel image's files: constant/voxels.vti, .mhd (+ .raw), .tif
+    std::vector<VoxelImageFormat> voxelFormats{VoxelImageFormat::Vti};
     std::optional<bool> writeStl;        ///< absent (auto): write unless the surface is huge
     int stlRefinement = 2;               ///< icosphere subdivisions (20·4^n triangles per sphere)
     PoreNetworkMode poreNetwork = PoreNetworkMode::Auto; ///< pore network in the report
