@@ -279,8 +279,9 @@ VoxelGrid labelValues(const std::filesystem::path& file, const ImageValues& im, 
     }
     if (nan) unmatched += (unmatched.empty() ? "" : ", ") + std::string("NaN (") + std::to_string(nan) + " voxels)";
     if (census.size() > 10 || more) seen += ", ... (" + std::string(more ? "over 4096" : std::to_string(census.size())) + " distinct values)";
-    throw InputError(file.string() + ": " + std::to_string(unmatchedValues + (nan ? 1 : 0)) +
-                     " image value(s) are neither fluid nor solid under " + labels.describe() + ": " + unmatched +
+    const std::size_t neither = unmatchedValues + (nan ? 1 : 0);
+    throw InputError(file.string() + ": " + std::to_string(neither) + (neither == 1 ? " value is" : " values are") +
+                     " neither fluid nor solid under " + labels.describe() + ": " + unmatched +
                      "; values seen: " + seen +
                      ". Say which values are solid and which fluid in the dictionary: solidValues (...) and fluidValues (...) "
                      "for a labelled image (inverted 0/1: solidValues (0); fluidValues (1);), or solidAbove T (solidBelow T) "
