@@ -631,7 +631,9 @@ ImageValues readTiffValues(const std::filesystem::path& file)
             std::uint32_t tw = 0, th = 0;
             TIFFGetField(tiff.get(), TIFFTAG_TILEWIDTH, &tw);
             TIFFGetField(tiff.get(), TIFFTAG_TILELENGTH, &th);
-            if (tw == 0 || th == 0) throw InputError(at + ": a tiled page without tile sizes.");
+            if (tw == 0 || th == 0 || std::size_t{tw} * th > std::size_t{4096} * 4096)
+                throw InputError(at + ": tiles of " + std::to_string(tw) + " x " + std::to_string(th) +
+                                 " pixels are not read (at most 4096 x 4096); save the stack in strips or smaller tiles.");
             std::vector<char> tile(static_cast<std::size_t>(TIFFTileSize(tiff.get())));
             for (std::uint32_t y0 = 0; y0 < height; y0 += th)
                 for (std::uint32_t x0 = 0; x0 < width; x0 += tw) {
