@@ -100,7 +100,7 @@ TEST(Conduction, CellsJoinedOnlyAtAnEdgeConductNothing)
         std::fill(g.solid.begin(), g.solid.end(), std::uint8_t{1});
         g.solid[g.index(0, 0, 0)] = 0;
         g.solid[g.index(1, 0, 1)] = 0;
-        EXPECT_FALSE(findPercolationFailure(g, 2).has_value());
+        EXPECT_EQ(findPoreClusters(g, 2).percolatingCount(), 1u);
         const ConductionResult r = conduction(g, 2);
         EXPECT_TRUE(std::isinf(r.formationFactor)) << periodicFlow;
         EXPECT_FALSE(r.archieExponent.has_value());
