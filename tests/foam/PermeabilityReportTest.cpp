@@ -195,6 +195,33 @@ TEST(PermeabilityReport, AnOrderAboveTheSchemesIsNoErrorBound)
     EXPECT_FALSE(computeGridConvergence(rows)[0].orderAboveScheme);
 }
 
+TEST(PermeabilityReport, AnOscillatorySeriesGetsNoOrderAndSaysWhy)
+{
+    // k falls then rises over three meshes (a made-up series shaped like snapped meshes of a
+    // dense pack with layers: below the LBM at the coarsest, above it at the finest).
+    std::vector<ReportRow> rows;
+    const double k[] = {1.50e-10, 1.44e-10, 1.48e-10};
+    const int n[] = {32, 40, 56};
+    for (int i = 0; i < 3; ++i) {
+        ReportRow r;
+        r.name = "foam-" + std::to_string(n[i]);
+        r.series = "openfoam-simpleFoam";
+        r.converged = true;
+        r.resolution = n[i];
+        r.permeability = k[i];
+        rows.push_back(r);
+    }
+    const auto g = computeGridConvergence(rows);
+    ASSERT_EQ(g.size(), 1u);
+    EXPECT_TRUE(g[0].oscillatory);
+    ReportSettings settings;
+    settings.title = "t";
+    const std::string md = formatReportMarkdown(settings, rows, g, {});
+    EXPECT_NE(md.find("oscillatory: not in the asymptotic range"), std::string::npos) << md;
+    EXPECT_NE(md.find("flips sign, so no order and no GCI"), std::string::npos) << md;
+    EXPECT_NE(md.find("the two finest grids differ by 2.7"), std::string::npos) << md;
+}
+
 TEST(PermeabilityReport, ReportShowsMissingAndUnconvergedAndChecksFail)
 {
     TempDir t;

@@ -146,6 +146,10 @@ std::string formatReportMarkdown(const ReportSettings& settings, const std::vect
             for (double x : g.resolutions) res += (res.empty() ? "" : ", ") + formatNumber(x, 4);
             if (g.oscillatory) { // the differences change sign: no asymptotic range, no extrapolation
                 md << "| " << g.series << " | " << res << " | oscillatory: not in the asymptotic range | – | – | – |\n";
+                notes += "- " + g.series + ": the change of k between the grids flips sign, so no order and no GCI "
+                         "follow from them: two errors of opposite sign change at different rates (for a snapped mesh of "
+                         "a dense pack, the shear in the wall cells reads high and the fluid lost at the contacts low); "
+                         "the two finest grids differ by " + percent(g.fineChange).substr(1) + ".\n";
                 continue;
             }
             if (g.orderAboveScheme)
