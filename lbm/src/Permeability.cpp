@@ -275,6 +275,10 @@ std::string porosityDetail(const PermeabilityResult& r)
 /// run's state went, nullopt for a run of flowDirection all (which keeps none).
 void warnUnlessConverged(const PermeabilityResult& result, const std::optional<std::filesystem::path>& checkpoint)
 {
+    // Known from the second convergence check on; a run stopped at its first has none yet.
+    const std::string change = std::isfinite(result.lattice.relativeChange)
+                                   ? "relative change " + formatNumber(result.lattice.relativeChange, 3)
+                                   : std::string("no relative change yet: stopped at the first check");
     if (!result.percolating) warning(result.note + "; permeability 0 is written.");
     else if (result.lattice.interrupted && !checkpoint)
         warning("interrupted at step " + std::to_string(result.lattice.steps) + " of the run along " +
@@ -282,13 +286,13 @@ void warnUnlessConverged(const PermeabilityResult& result, const std::optional<s
                 "; flowDirection all keeps no checkpoint, so nothing was written (an earlier permeability.json is "
                 "left as it was). Run it again, or run the axes one at a time (flowDirection x, y, z), which restart.");
     else if (result.lattice.interrupted)
-        warning("interrupted at step " + std::to_string(result.lattice.steps) + " (relative change " +
-                formatNumber(result.lattice.relativeChange, 3) + "); checkpoint " + checkpoint->string() +
+        warning("interrupted at step " + std::to_string(result.lattice.steps) + " (" + change + "); checkpoint " +
+                checkpoint->string() +
                 " written, the result is marked not converged. Continue with lbmPermeability -restart.");
     else if (!result.lattice.converged)
         warning((!checkpoint ? "the run along " + std::string(axisNames.name(result.flowAxis)) + " is " : std::string()) +
-                "not converged after " + std::to_string(result.lattice.steps) + " steps (relative change " +
-                formatNumber(result.lattice.relativeChange, 3) + "); raise maxSteps or tolerance.");
+                "not converged after " + std::to_string(result.lattice.steps) + " steps (" + change +
+                "); raise maxSteps or tolerance.");
 }
 
 /// The log lines of a tensor: its rows with the convention, the principal axes, the measures.
