@@ -160,10 +160,12 @@ MemoryEstimate estimateLatticeMemory(std::array<int, 3> cells, double fluidFract
     // populations are freed between runs; buffers cost the same along every axis).
     if (s.writeFields && s.allAxes) fields += 2 * 32 * std::clamp(fluidFraction, 0.0, 1.0) * sample;
     e.add("fields", fields);
-    // The kernel's set-up tables while the populations are filled, and the program itself:
-    // measured at 128^3 (one sphere, CLI and halfway, double and float), the estimate with this
-    // item lies between 1 % below and 7 % above the peak resident size.
-    e.add("set-up and program", 30e6 + 32 * nodes);
+    // The kernel's set-up tables while the populations are filled (per node, and per cut link
+    // the special-link list the link tables are built from), and the program itself: fitted to
+    // the peak resident size of one sphere at 128^3 (CLI and halfway, double and float) and the
+    // 143-sphere random pack at 160^3 (CLI, double, 2.6 M cut links), with which the estimate lies
+    // between 2 % below and 0.1 % above the peak of each.
+    e.add("set-up and program", 30e6 + 56 * nodes + 12 * cutLinks);
     // The conduction solve (lbmDict conduction) runs after the LBM has released its populations,
     // set-up tables and node index: conductionBytesPerFluidCell (80) per fluid cell of the sample,
     // and while its neighbours are listed a 4-byte index per cell and per fluid cell, in place of
@@ -178,10 +180,14 @@ MemoryEstimate checkPackingMemory(const Packing& packing, const LbmSettings& s, 
     const auto cells = gridCells(packing.box.length, s.resolution);
     const double longest = std::max({packing.box.length.x, packing.box.length.y, packing.box.length.z});
     const double h = longest > 0 ? longest / s.resolution : 1;
-    // About 5 D3Q19 links cross each unit of wall area (in cells^2) from the fluid side.
+    // D3Q19 links that cross a unit of wall area (in cells^2) from the fluid side, averaged over
+    // the wall's orientations: half of sum_q |c_q . n|, mean |c . n| = |c| / 2, so
+    // (6 * 1/2 + 12 * sqrt(2)/2) / 2 = (3 + 6 sqrt 2) / 2 = 5.74 (the 143-sphere pack at 160^3:
+    // 2.63 M cut links counted, 2.64 M estimated).
     double area = 0;
     for (const Sphere& sp : packing.spheres) area += 4 * std::numbers::pi * sp.radius * sp.radius;
-    const double cutLinks = s.interpolation ? 5 * area / (h * h) : 0;
+    const double linksPerArea = (3 + 6 * std::numbers::sqrt2) / 2;
+    const double cutLinks = s.interpolation ? linksPerArea * area / (h * h) : 0;
     const double fluid = std::clamp(1 - packing.volumeFraction(), 0.0, 1.0);
     const MemoryEstimate e = estimateLatticeMemory(cells, fluid, cutLinks, s, restart);
     if (const auto available = availableMemory())

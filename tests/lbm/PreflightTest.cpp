@@ -160,7 +160,7 @@ TEST(Preflight, MemoryEstimateCountsNodesLinksAndMasks)
     s.interpolation.reset();
     const MemoryEstimate e = estimateLatticeMemory({100, 100, 100}, 0.5, 0, s);
     EXPECT_DOUBLE_EQ(e.items[0].bytes, 0.5e6 * 190); // populations, double
-    EXPECT_DOUBLE_EQ(e.total(), 0.5e6 * 190 + 5e6 + 4e6 + 2e6 + 30e6 + 0.5e6 * 32);
+    EXPECT_DOUBLE_EQ(e.total(), 0.5e6 * 190 + 5e6 + 4e6 + 2e6 + 30e6 + 0.5e6 * 56); // no cut links
     s.solver.precision = Precision::Float;
     EXPECT_DOUBLE_EQ(estimateLatticeMemory({100, 100, 100}, 0.5, 0, s).items[0].bytes, 0.5e6 * 109);
     // The pressure drive's buffers are all fluid: 0.25 L on each side.
