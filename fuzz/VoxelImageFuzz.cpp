@@ -1,7 +1,6 @@
-// Fuzz target: voxel images, VTK XML ImageData (.vti, readVtiVoxels), MetaImage with its data
-// in the header file (.mha, ElementDataFile = LOCAL), TIFF stacks (libtiff) and raw bytes
-// (readRawVoxels, dims taken from the first three bytes), through readVoxelImage where the
-// format has a header. Seeds: voxels.vti as packSpheres writes it, a .mha, a .tif, raw images.
+// Fuzz target: readVoxelImage on voxel images, VTK XML ImageData (.vti), MetaImage with its
+// data in the header file (.mha, ElementDataFile = LOCAL), TIFF stacks (libtiff) and raw bytes
+// (dims taken from the first three bytes). Seeds: voxels.vti as packSpheres writes it, a .mha, a .tif, raw images.
 #include "FuzzSupport.hpp"
 
 #include "packfoam/core/VoxelImage.hpp"
@@ -9,11 +8,11 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
 {
     using namespace packfoam;
-    const auto vti = fuzz::writeInput("voxels.vti", data, size);
-    fuzz::expectAnswerOrRefusal([&] { (void)readVtiVoxels(vti); });
     VoxelImageOptions options;
     options.voxelSize = 1e-5;
     options.labels.solidAbove = 0;
+    const auto vti = fuzz::writeInput("voxels.vti", data, size);
+    fuzz::expectAnswerOrRefusal([&] { (void)readVoxelImage(vti, options); });
     const auto mha = fuzz::writeInput("voxels.mha", data, size);
     fuzz::expectAnswerOrRefusal([&] { (void)readVoxelImage(mha, options); });
     const auto tif = fuzz::writeInput("voxels.tif", data, size);
@@ -21,7 +20,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (size >= 3) {
         const std::array<int, 3> dims{1 + data[0] % 16, 1 + data[1] % 16, 1 + data[2] % 16};
         const auto raw = fuzz::writeInput("voxels.raw", data + 3, size - 3);
-        fuzz::expectAnswerOrRefusal([&] { (void)readRawVoxels(raw, dims, 1e-5); });
+        VoxelImageOptions rawOptions = options;
+        rawOptions.raw.cells = dims;
+        fuzz::expectAnswerOrRefusal([&] { (void)readVoxelImage(raw, rawOptions); });
     }
     return 0;
 }

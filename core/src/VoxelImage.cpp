@@ -696,27 +696,6 @@ VoxelGrid readVoxelImage(const std::filesystem::path& file, const VoxelImageOpti
     return labelValues(file, im, spacing, options.labels);
 }
 
-VoxelGrid readRawVoxels(const std::filesystem::path& file, std::array<int, 3> cells, double spacing)
-{
-    (void)emptyGrid(file, cells, spacing);
-    VoxelImageOptions o;
-    o.raw.cells = cells;
-    o.voxelSize = spacing;
-    o.labels.solidAbove = 0; // 0 fluid, any other byte solid
-    return labelValues(file, readRawValues(file, o.raw), spacing, o.labels);
-}
-
-VoxelGrid readVtiVoxels(const std::filesystem::path& file, const std::string& arrayName)
-{
-    const ImageValues im = readVtiValues(file, arrayName);
-    if (im.type != VoxelType::UInt8)
-        throw InputError(file.string() + ": cell array '" + arrayName + "' is " + std::string(vtkTypeNames.name(im.type)) +
-                         "; UInt8 (0 fluid, else solid) is required.");
-    VoxelLabels labels;
-    labels.solidAbove = 0;
-    return labelValues(file, im, *im.spacing, labels);
-}
-
 void writeMetaImage(const std::filesystem::path& mhd, const VoxelGrid& grid)
 {
     std::filesystem::path raw = mhd;

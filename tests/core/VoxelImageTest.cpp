@@ -169,14 +169,14 @@ TEST(VoxelImage, VtiRoundTrip)
     std::vector<float> other(grid.cellCount(), 1.5f);
     writeVti(file, grid.cells, {grid.spacing, grid.spacing, grid.spacing}, {0, 0, 0},
              {VtkArray{"other", 1, other}, VtkArray{"solid", 1, grid.solid}});
-    const VoxelGrid back = readVtiVoxels(file);
+    const VoxelGrid back = readVoxelImage(file, {}); // the array "solid", the labels 0 fluid, 1 solid
     EXPECT_EQ(back.cells, grid.cells);
     EXPECT_DOUBLE_EQ(back.spacing, grid.spacing);
     EXPECT_EQ(back.solid, grid.solid);
     EXPECT_GT(std::accumulate(back.solid.begin(), back.solid.end(), 0), 0);
-    expectSameSolid(readVoxelImage(file, {}), grid); // the labels 0 fluid, 1 solid
-    EXPECT_THROW(readVtiVoxels(file, "missing"), InputError);
-    EXPECT_THROW(readVtiVoxels(file, "other"), InputError); // Float32, not UInt8
+    // Without the cell array "solid" the file is refused.
+    writeVti(file, grid.cells, {grid.spacing, grid.spacing, grid.spacing}, {0, 0, 0}, {VtkArray{"other", 1, other}});
+    EXPECT_THROW(readVoxelImage(file, {}), InputError);
     fs::remove(file);
 }
 
@@ -187,16 +187,22 @@ TEST(VoxelImage, RawNeedsMatchingDims)
     bytes[1] = 1;                 // cell (1, 0, 0)
     bytes[4 * 3 + 2] = char(255); // cell (2, 0, 1)
     writeTextFile(file, bytes);
-    const VoxelGrid grid = readRawVoxels(file, {4, 3, 2}, 1e-5);
+    const auto raw = [](const fs::path& f, std::array<int, 3> cells, double spacing) {
+        VoxelImageOptions o;
+        o.raw.cells = cells;
+        o.voxelSize = spacing;
+        return readVoxelImage(f, o); // solid 1 and 255, fluid 0
+    };
+    const VoxelGrid grid = raw(file, {4, 3, 2}, 1e-5);
     EXPECT_EQ(grid.solid[grid.index(1, 0, 0)], 1);
     EXPECT_EQ(grid.solid[grid.index(2, 0, 1)], 1);
     EXPECT_EQ(std::accumulate(grid.solid.begin(), grid.solid.end(), 0), 2);
-    const std::string e = test::errorOf<InputError>([&] { readRawVoxels(file, {4, 3, 3}, 1e-5); });
+    const std::string e = test::errorOf<InputError>([&] { raw(file, {4, 3, 3}, 1e-5); });
     EXPECT_NE(e.find("dims"), std::string::npos) << e;
     EXPECT_NE(e.find("24 bytes"), std::string::npos) << e; // what the file holds
     EXPECT_NE(e.find("need 36"), std::string::npos) << e;  // what dims say
-    EXPECT_THROW(readRawVoxels(file, {4, 3, 2}, 0), InputError);
-    EXPECT_THROW(readRawVoxels(test::scratchFile("voxelimage", "absent.raw"), {4, 3, 2}, 1e-5), IoError);
+    EXPECT_THROW(raw(file, {4, 3, 2}, 0), InputError);
+    EXPECT_THROW(raw(test::scratchFile("voxelimage", "absent.raw"), {4, 3, 2}, 1e-5), IoError);
     fs::remove(file);
 }
 

@@ -69,6 +69,22 @@ void writeLbmRun(const fs::path& caseDir, int resolution, double k, bool converg
     writeJson(caseDir / "postProcessing" / "lbmPermeability" / "permeability.json", j);
 }
 
+/// Converged simpleFoam rows of the given k at the given backgrounds, one series.
+std::vector<ReportRow> simpleFoamSeries(const std::vector<double>& k, const std::vector<int>& background)
+{
+    std::vector<ReportRow> rows;
+    for (std::size_t i = 0; i < k.size(); ++i) {
+        ReportRow r;
+        r.name = "foam-" + std::to_string(background[i]);
+        r.series = "openfoam-simpleFoam";
+        r.converged = true;
+        r.resolution = background[i];
+        r.permeability = k[i];
+        rows.push_back(r);
+    }
+    return rows;
+}
+
 } // namespace
 
 TEST(PermeabilityReport, ZickHomsyDragMatchesTheirTableAndTheDiluteSeries)
@@ -168,18 +184,8 @@ TEST(PermeabilityReport, AnOrderAboveTheSchemesIsNoErrorBound)
 {
     // The randomPack meshes: k rises 2.3 % then 0.2 % over backgrounds 40/48/56 as the mesh loses
     // less fluid; the apparent order (12.5) is no discretisation error, and the report says so.
-    std::vector<ReportRow> rows;
-    const double k[] = {1.5451e-10, 1.5806e-10, 1.5841e-10};
     const int n[] = {40, 48, 56};
-    for (int i = 0; i < 3; ++i) {
-        ReportRow r;
-        r.name = "foam-" + std::to_string(n[i]);
-        r.series = "openfoam-simpleFoam";
-        r.converged = true;
-        r.resolution = n[i];
-        r.permeability = k[i];
-        rows.push_back(r);
-    }
+    std::vector<ReportRow> rows = simpleFoamSeries({1.5451e-10, 1.5806e-10, 1.5841e-10}, {40, 48, 56});
     const auto g = computeGridConvergence(rows);
     ASSERT_EQ(g.size(), 1u);
     EXPECT_GT(g[0].order, 10);
@@ -199,18 +205,7 @@ TEST(PermeabilityReport, AnOscillatorySeriesGetsNoOrderAndSaysWhy)
 {
     // k falls then rises over three meshes (a made-up series shaped like snapped meshes of a
     // dense pack with layers: below the LBM at the coarsest, above it at the finest).
-    std::vector<ReportRow> rows;
-    const double k[] = {1.50e-10, 1.44e-10, 1.48e-10};
-    const int n[] = {32, 40, 56};
-    for (int i = 0; i < 3; ++i) {
-        ReportRow r;
-        r.name = "foam-" + std::to_string(n[i]);
-        r.series = "openfoam-simpleFoam";
-        r.converged = true;
-        r.resolution = n[i];
-        r.permeability = k[i];
-        rows.push_back(r);
-    }
+    const std::vector<ReportRow> rows = simpleFoamSeries({1.50e-10, 1.44e-10, 1.48e-10}, {32, 40, 56});
     const auto g = computeGridConvergence(rows);
     ASSERT_EQ(g.size(), 1u);
     EXPECT_TRUE(g[0].oscillatory);

@@ -70,7 +70,7 @@ TEST_F(PackSpheresCase, VoxelImageInEveryFormatReadsBackAlike)
 {
     writeDict(test::smallPackDict(3, "voxels 16;\nvoxelFormats (vti mhd tiff);\n"));
     run();
-    const VoxelGrid vti = readVtiVoxels(dir_ / "constant/voxels.vti");
+    const VoxelGrid vti = readVoxelImage(dir_ / "constant/voxels.vti", {});
     EXPECT_GT(vti.porosity(), 0.5);
     EXPECT_LT(vti.porosity(), 1);
     EXPECT_EQ(fs::file_size(dir_ / "constant/voxels.raw"), vti.cellCount());

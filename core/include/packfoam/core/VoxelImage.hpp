@@ -86,14 +86,6 @@ VoxelImageOptions readVoxelImageOptions(const Dictionary& dict, const std::files
 /// fix) for a wrong size, an unsupported type or layout, or a value that is neither label.
 VoxelGrid readVoxelImage(const std::filesystem::path& file, const VoxelImageOptions& options);
 
-/// Reads a raw voxel image: cells[0]*cells[1]*cells[2] bytes, x fastest, 0 fluid, any other
-/// value solid. Throws IoError when unreadable, InputError when the size does not match.
-VoxelGrid readRawVoxels(const std::filesystem::path& file, std::array<int, 3> cells, double spacing);
-
-/// Reads the cell array `arrayName` (UInt8, 0 fluid, else solid) of a VTK XML ImageData file
-/// with raw appended data, as packSpheres writes constant/voxels.vti; cubic cells required.
-VoxelGrid readVtiVoxels(const std::filesystem::path& file, const std::string& arrayName = "solid");
-
 /// Writes `grid` as MetaImage: the header `mhd` and its data beside it (same name, .raw;
 /// MET_UCHAR, 1 solid, 0 fluid, ElementSpacing in metres). Each file is replaced atomically.
 void writeMetaImage(const std::filesystem::path& mhd, const VoxelGrid& grid);
