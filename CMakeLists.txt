@@ -53,6 +53,7 @@ add_subdirectory(generator)
 add_subdirectory(pores)
 add_subdirectory(lbm)
 add_subdirectory(utilities)
+add_subdirectory(studies)
 
 if(PACKFOAM_BUILD_TESTS)
   enable_testing()
