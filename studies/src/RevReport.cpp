@@ -138,7 +138,7 @@ bool writeRevPlot(const fs::path& dir, const RevStudyResult& r, bool runGnuplot)
     const std::string gp =
         "set terminal pngcairo size 900,800 enhanced font 'Sans,11'\nset output 'rev.png'\n"
         "set multiplot layout 2,1 title 'Representative elementary volume: mean ± std across seeds'\n"
-        "set grid\nset key top right\nset offsets graph 0.05, graph 0.05, 0, 0\n"
+        "set grid\nset key below\nset offsets graph 0.05, graph 0.05, 0, 0\n"
         "set xlabel 'box edge [" + unit + "]' noenhanced\nset ylabel 'k [m^2]'\n"
         "plot 'rev.dat' index 0 using 1:2:3 with yerrorlines pt 7 lw 2 title 'k, mean ± std', "
         "'rev.dat' index 1 using 1:2 with points pt 6 lc rgb 'gray40' title 'each seed'\n"
