@@ -54,7 +54,9 @@ std::string unitOf(double scale)
     return "x " + formatNumber(scale) + " m";
 }
 
-std::string caseName(double size, std::uint64_t seed) { return formatNumber(size, 6) + "_" + std::to_string(seed); }
+/// A box size as its cases' folders name it: six significant digits.
+std::string sizeName(double size) { return formatNumber(size, 6); }
+std::string caseName(double size, std::uint64_t seed) { return sizeName(size) + "_" + std::to_string(seed); }
 
 /// The text of a dictionary with entries appended after a comment line; later entries replace
 /// earlier ones (Dictionary, as OpenFOAM).
@@ -171,6 +173,10 @@ RevPlan planRevStudy(const fs::path& caseDir, const RevSettings& settings, int d
                              " cells of the study's voxel (" + formatNumber(plan.voxelSize) + " m: " + lbm.where("resolution") +
                              " resolution " + std::to_string(resolution) + " along the packDict's longest edge " +
                              formatNumber(longest) + "); allowed 4 to 2048 cells; change the box size or the lbmDict's resolution.");
+        if (!plan.cases.empty() && sizeName(plan.cases.back().boxSize) == sizeName(size))
+            throw InputError(settings.boxSizesWhere + ": boxSizes " + formatNumber(plan.cases.back().boxSize, 10) + " and " +
+                             formatNumber(size, 10) + " share the case folders rev/" + sizeName(size) +
+                             "_<seed> (six significant digits); make them differ within six digits.");
         for (std::uint64_t seed : settings.seeds) {
             RevCase c;
             c.boxSize = size;

@@ -210,3 +210,29 @@ TEST_F(RevStudyTest, LbmDictTheStudyCannotUse)
     EXPECT_THAT(test::errorOf<InputError>([&] { planRevStudy(dir_, settings_, 64); }),
                 AllOf(HasSubstr("revDict:3"), HasSubstr("boxSizes 0.6 is 3 cells"), HasSubstr("4 to 2048")));
 }
+
+TEST_F(RevStudyTest, TheAppWritesTheSummaryOnlyWhenEveryCaseIsDone)
+{
+    writeTextFile(dir_ / "system/revDict", "boxSizes (0.6 0.9 1.2);\nseeds (1 2 3);\n");
+    const fs::path out = dir_ / "postProcessing/revStudy";
+    fake_.interruptAt = 4;
+    EXPECT_FALSE(runRevStudyApp(CaseOptions{dir_, {}}, fake_.tools()));
+    EXPECT_FALSE(fs::exists(out / "rev.json"));
+    FakeTools rest;
+    EXPECT_TRUE(runRevStudyApp(CaseOptions{dir_, {}}, rest.tools()));
+    EXPECT_EQ(rest.solves, 5);
+    const Json j = readJson(out / "rev.json");
+    EXPECT_EQ(j["cases"].size(), 9u);
+    EXPECT_EQ(j["rev"]["reached"], true);
+    EXPECT_DOUBLE_EQ(j["rev"]["boxSize"].get<double>(), 0.9);
+    EXPECT_NEAR(j["sizes"][0]["permeability"]["cv"].get<double>(), 0.12, 1e-9);
+    EXPECT_THAT(readTextFile(out / "rev.md"), HasSubstr("falls below 5 % from box size 0.9 mm"));
+}
+
+TEST_F(RevStudyTest, BoxSizesThatShareACaseFolder)
+{
+    settings_.boxSizes = {1.0, 1.0000001};
+    EXPECT_THAT(test::errorOf<InputError>([&] { planRevStudy(dir_, settings_, 64); }),
+                AllOf(HasSubstr("revDict:3"), HasSubstr("share the case folders rev/1_<seed>")));
+}
+
