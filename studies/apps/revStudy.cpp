@@ -15,7 +15,7 @@ int main(int argc, char** argv)
                  "against box size, over several seeds.\nReads <case>/system/revDict (and the packDict and lbmDict it "
                  "names); runs each case in <case>/rev/<size>_<seed>/ (resumed: a case whose results match its inputs "
                  "is not run again); writes postProcessing/revStudy/{rev.json,rev.md,rev.png}.\n"
-                 "Ctrl-C stops the running case (exit code 130); the cases done are kept.",
+                 "Ctrl-C stops the running case (exit code 130); the cases done are kept, and a rerun continues its LBM from its checkpoint.",
                  "revStudy"};
     packfoam::CaseOptions options;
     packfoam::addCaseOptions(app, options);
@@ -23,8 +23,8 @@ int main(int argc, char** argv)
     tools.pack = [](const std::filesystem::path& dir) {
         packfoam::packSpheres(packfoam::CaseOptions{dir, {}}, packfoam::pores::poreNetworkSummary);
     };
-    tools.permeability = [](const std::filesystem::path& dir) {
-        return packfoam::lbm::runLbmPermeability(packfoam::CaseOptions{dir, {}}, false, packfoam::pores::voxeliseStl) ==
+    tools.permeability = [](const std::filesystem::path& dir, bool restart) {
+        return packfoam::lbm::runLbmPermeability(packfoam::CaseOptions{dir, {}}, restart, packfoam::pores::voxeliseStl) ==
                packfoam::lbm::RunOutcome::Finished;
     };
     tools.defaultResolution = packfoam::lbm::LbmSettings{}.resolution;

@@ -26,6 +26,8 @@ namespace {
 const fs::path stampFile = fs::path("postProcessing") / "revStudy" / "case.json";
 const fs::path reportFile = fs::path("postProcessing") / "packSpheres" / "report.json";
 const fs::path permeabilityFile = fs::path("postProcessing") / "lbmPermeability" / "permeability.json";
+const fs::path checkpointFile = fs::path("postProcessing") / "lbmPermeability" / "checkpoint.bin";
+const fs::path packingFile = fs::path("constant") / "packing.csv";
 
 /// FNV-1a (64 bit) of a case's two dictionaries, as hex: the fingerprint of its inputs.
 std::string fingerprint(const RevCase& c)
@@ -70,7 +72,7 @@ std::string withEntries(std::string text, const std::string& comment, const std:
 /// its case's log.<tool>.
 class RedirectedOutput {
 public:
-    explicit RedirectedOutput(const fs::path& log) : file_(log, std::ios::trunc)
+    RedirectedOutput(const fs::path& log, bool append) : file_(log, append ? std::ios::app : std::ios::trunc)
     {
         if (!file_) throw IoError("cannot write " + log.string());
         out_ = std::cout.rdbuf(file_.rdbuf());
@@ -92,15 +94,16 @@ private:
     std::streambuf* err_ = nullptr;
 };
 
-/// Runs one tool on a case with its output in <case>/log.<tool>; an error is rethrown, of the
-/// same type, with the case and the log named in front.
+/// Runs one tool on a case with its output in <case>/log.<tool> (appended to when the tool
+/// continues an earlier run); an error is rethrown, of the same type, with the case and the log
+/// named in front.
 template <class F>
-void runTool(const std::string& tool, const RevCase& c, F&& body)
+void runTool(const std::string& tool, const RevCase& c, F&& body, bool append = false)
 {
     const fs::path log = c.dir / ("log." + tool);
     const std::string context = c.dir.string() + ": " + tool + " failed (see " + log.string() + "): ";
     try {
-        RedirectedOutput redirect(log);
+        RedirectedOutput redirect(log, append);
         body();
     } catch (const InputError& e) {
         throw InputError(context + e.what());
@@ -213,6 +216,21 @@ bool caseIsDone(const RevCase& c)
     }
 }
 
+bool caseCanContinue(const RevCase& c)
+{
+    std::error_code ec;
+    for (const fs::path& f : {reportFile, packingFile, permeabilityFile, checkpointFile, fs::path("system/packDict"), fs::path("system/lbmDict")})
+        if (!fs::is_regular_file(c.dir / f, ec)) return false;
+    try {
+        if (readTextFile(c.dir / "system/packDict") != c.packDict || readTextFile(c.dir / "system/lbmDict") != c.lbmDict)
+            return false;
+        const Json k = readJson(c.dir / permeabilityFile);
+        return k.contains("interrupted") && k["interrupted"] == true;
+    } catch (const Error&) {
+        return false;
+    }
+}
+
 CaseResult readCaseResult(const RevCase& c)
 {
     CaseResult r;
@@ -265,17 +283,34 @@ RevStudyResult runRevStudy(const fs::path& caseDir, const RevSettings& settings,
             result.cases.push_back(r);
             continue;
         }
-        info(label + " (" + std::to_string(c.resolution) + "^3 cells) ...");
         const auto start = std::chrono::steady_clock::now();
-        std::error_code ec;
-        fs::remove(c.dir / stampFile, ec);
-        writeTextFile(c.dir / "system/packDict", c.packDict);
-        writeTextFile(c.dir / "system/lbmDict", c.lbmDict);
-        runTool("packSpheres", c, [&] { tools.pack(c.dir); });
         bool finished = false;
-        runTool("lbmPermeability", c, [&] { finished = tools.permeability(c.dir); });
+        bool continued = false;
+        if (caseCanContinue(c)) {
+            // The packing is this case's (its outputs are removed before a case starts afresh,
+            // below); the checkpoint's own fingerprint checks the lattice and the lbmDict.
+            info(label + " (" + std::to_string(c.resolution) + "^3 cells): continuing its LBM from the checkpoint ...");
+            try {
+                runTool("lbmPermeability", c, [&] { finished = tools.permeability(c.dir, true); }, true);
+                continued = true;
+            } catch (const Error& e) {
+                warning(std::string(e.what()) + "; running the case again from the start.");
+            }
+        }
+        if (!continued) {
+            info(label + " (" + std::to_string(c.resolution) + "^3 cells) ...");
+            // Nothing of an earlier run may pass for this one's: no stamp, packing, report, result
+            // or checkpoint survives until the tools write them again.
+            std::error_code ec;
+            for (const fs::path& f : {stampFile, packingFile, reportFile, permeabilityFile, checkpointFile}) fs::remove(c.dir / f, ec);
+            writeTextFile(c.dir / "system/packDict", c.packDict);
+            writeTextFile(c.dir / "system/lbmDict", c.lbmDict);
+            runTool("packSpheres", c, [&] { tools.pack(c.dir); });
+            runTool("lbmPermeability", c, [&] { finished = tools.permeability(c.dir, false); });
+        }
         if (!finished) {
-            info(label + ": interrupted; the " + std::to_string(i) + " cases before it are kept: rerun revStudy to go on from this one.");
+            info(label + ": interrupted; the " + std::to_string(i) + " cases before it are kept: rerun revStudy to go on "
+                 "(this case's LBM from its checkpoint).");
             result.interrupted = true;
             return result;
         }

@@ -32,7 +32,8 @@ double spreadAt(double size) { return size < 0.7 ? 0.12 : size < 1.0 ? 0.04 : 0.
 /// Stand-ins for packSpheres and lbmPermeability that read the case's dictionaries as the tools
 /// would and count their calls.
 struct FakeTools {
-    int packs = 0, solves = 0;
+    int packs = 0, solves = 0, restarts = 0;
+    bool refuseRestart = false;      ///< as the LBM does a checkpoint of another lattice
     std::vector<std::string> solved; ///< case folder names, in order
     int interruptAt = -1;            ///< the solve (0-based) that is interrupted
 
@@ -48,8 +49,15 @@ struct FakeTools {
                       Json{{"count", 40}, {"volumeFraction", {{"realised", 0.5 + 0.001 * seed}}}});
             writeTextFile(dir / "constant/packing.csv", "x,y,z,r\n");
         };
-        t.permeability = [this](const fs::path& dir) {
+        t.permeability = [this](const fs::path& dir, bool restart) {
+            if (restart) {
+                ++restarts;
+                if (refuseRestart) throw InputError("checkpoint.bin: the checkpoint was written for another geometry");
+                if (!fs::exists(dir / "postProcessing/lbmPermeability/checkpoint.bin")) throw IoError("no checkpoint");
+            }
             const bool interrupted = solves++ == interruptAt;
+            if (interrupted) writeTextFile(dir / "postProcessing/lbmPermeability/checkpoint.bin", "populations");
+            else fs::remove(dir / "postProcessing/lbmPermeability/checkpoint.bin");
             solved.push_back(dir.filename().string());
             const Dictionary p = Dictionary::readFile(dir / "system/packDict");
             const Dictionary l = Dictionary::readFile(dir / "system/lbmDict");
@@ -183,8 +191,34 @@ TEST_F(RevStudyTest, InterruptedCaseStopsTheStudyAndARerunGoesOnFromIt)
     EXPECT_FALSE(r.interrupted);
     EXPECT_EQ(rest.solved.size(), 8u);
     EXPECT_EQ(rest.solved.front(), "0.6_2");
+    // The interrupted case keeps its packing and continues its LBM from the checkpoint.
+    EXPECT_EQ(rest.restarts, 1);
+    EXPECT_EQ(rest.packs, 7);
     EXPECT_TRUE(r.cases[0].reused);
     EXPECT_FALSE(r.cases[1].reused);
+    EXPECT_FALSE(fs::exists(dir_ / "rev/0.6_2/postProcessing/lbmPermeability/checkpoint.bin"));
+}
+
+TEST_F(RevStudyTest, ACheckpointTheLbmRefusesRunsTheCaseAgain)
+{
+    fake_.interruptAt = 0;
+    runRevStudy(dir_, settings_, fake_.tools());
+    FakeTools refusing;
+    refusing.refuseRestart = true;
+    EXPECT_FALSE(runRevStudy(dir_, settings_, refusing.tools()).interrupted);
+    EXPECT_EQ(refusing.restarts, 1);
+    EXPECT_EQ(refusing.packs, 9); // the first case packed again, from the start
+}
+
+TEST_F(RevStudyTest, AChangedPackDictDoesNotContinueAnOldCheckpoint)
+{
+    fake_.interruptAt = 0;
+    runRevStudy(dir_, settings_, fake_.tools());
+    writeTextFile(dir_ / "system/packDict", readTextFile(dir_ / "system/packDict") + "volumeFraction 0.55;\n");
+    FakeTools changed;
+    runRevStudy(dir_, settings_, changed.tools());
+    EXPECT_EQ(changed.restarts, 0);
+    EXPECT_EQ(changed.packs, 9);
 }
 
 TEST_F(RevStudyTest, AFailedCaseNamesItselfAndItsLog)

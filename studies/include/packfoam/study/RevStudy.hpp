@@ -25,8 +25,9 @@ struct RevTools {
     /// Packs the case: writes constant/packing.csv and postProcessing/packSpheres/report.json.
     std::function<void(const std::filesystem::path& caseDir)> pack;
     /// Solves the case's permeability: writes postProcessing/lbmPermeability/permeability.json;
-    /// returns false when the run was interrupted (Ctrl-C).
-    std::function<bool(const std::filesystem::path& caseDir)> permeability;
+    /// `restart` continues from its checkpoint.bin. Returns false when the run was interrupted
+    /// (Ctrl-C; it then leaves checkpoint.bin).
+    std::function<bool(const std::filesystem::path& caseDir, bool restart)> permeability;
     /// The lbmDict's resolution where it does not set one (LbmSettings' default).
     int defaultResolution = 64;
 };
@@ -58,6 +59,10 @@ RevPlan planRevStudy(const std::filesystem::path& caseDir, const RevSettings& se
 /// Whether a case's results exist and were made from exactly the inputs it has now.
 bool caseIsDone(const RevCase& revCase);
 
+/// Whether a case's LBM run was interrupted after its packing, with the inputs it has now: its
+/// packing is kept and the LBM continues from its checkpoint.
+bool caseCanContinue(const RevCase& revCase);
+
 /// What one case gave.
 struct CaseResult {
     double boxSize = 0;
@@ -84,8 +89,9 @@ struct RevStudyResult {
 };
 
 /// Runs every case that is not done, in order, printing a line per case; a case's tool output
-/// goes to its log.packSpheres and log.lbmPermeability. Stops at an interrupted case. A case's
-/// failure is rethrown naming the case and its log.
+/// goes to its log.packSpheres and log.lbmPermeability. Stops at an interrupted case, and
+/// continues its LBM from the checkpoint on the next run. A case's failure is rethrown naming
+/// the case and its log.
 RevStudyResult runRevStudy(const std::filesystem::path& caseDir, const RevSettings& settings, const RevTools& tools);
 
 /// The per-size statistics of a complete set of cases.
