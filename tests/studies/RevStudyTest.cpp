@@ -14,11 +14,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <map>
 
 using namespace packfoam;
 using namespace packfoam::study;
 using ::testing::HasSubstr;
+using ::testing::Not;
 namespace fs = std::filesystem;
 
 namespace {
@@ -268,5 +270,21 @@ TEST_F(RevStudyTest, BoxSizesThatShareACaseFolder)
     settings_.boxSizes = {1.0, 1.0000001};
     EXPECT_THAT(test::errorOf<InputError>([&] { planRevStudy(dir_, settings_, 64); }),
                 AllOf(HasSubstr("revDict:3"), HasSubstr("share the case folders rev/1_<seed>")));
+}
+
+TEST_F(RevStudyTest, EachToolWritesItsOwnLogInItsCase)
+{
+    RevTools t = fake_.tools();
+    const auto pack = t.pack;
+    t.pack = [&pack](const fs::path& dir) {
+        std::cout << "packing " << dir.filename().string() << "\n";
+        std::cerr << "Warning: a packing warning\n";
+        pack(dir);
+    };
+    runRevStudy(dir_, settings_, t);
+    const std::string log = readTextFile(dir_ / "rev/0.9_3/log.packSpheres");
+    EXPECT_THAT(log, AllOf(HasSubstr("packing 0.9_3"), HasSubstr("a packing warning")));
+    EXPECT_THAT(log, Not(HasSubstr("packing 0.9_2")));
+    EXPECT_TRUE(fs::exists(dir_ / "rev/0.9_3/log.lbmPermeability"));
 }
 
