@@ -52,6 +52,7 @@ add_subdirectory(core)
 add_subdirectory(generator)
 add_subdirectory(pores)
 add_subdirectory(lbm)
+add_subdirectory(render)
 add_subdirectory(utilities)
 
 if(PACKFOAM_BUILD_TESTS)

@@ -12,6 +12,7 @@ add_library(packfoam_core
   src/Packing.cpp
   src/PoreClusters.cpp
   src/PoreSpaceMeasures.cpp
+  src/Renderer.cpp
   src/Voxeliser.cpp
   src/VoxelImage.cpp
   src/StlReader.cpp

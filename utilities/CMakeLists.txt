@@ -20,3 +20,4 @@ add_executable(surfaceSphere apps/surfaceSphere.cpp)
 target_link_libraries(surfaceSphere PRIVATE packfoam::core packfoam_warnings)
 add_executable(permeabilityReport apps/permeabilityReport.cpp)
 target_link_libraries(permeabilityReport PRIVATE packfoam::foam packfoam_warnings)
+add_dependencies(permeabilityReport renderPictures) # the report draws its pictures with it

@@ -134,10 +134,14 @@ PackSettings readPackSettings(const Dictionary& d)
     // flowDirection: x | y | z; the flow axis of the pore network's r_min, tortuosity and
     // permeability; default z.
     s.flowAxis = d.getChoice("flowDirection", {"x", "y", "z"}, "z")[0] - 'x';
+    // pictures: bool; draw postProcessing/packSpheres/packing.png (spheres coloured by radius) for
+    // report.md with the renderPictures program (under xvfb-run without a display); default true.
+    // Where it cannot be drawn the report says why in one line and everything else is written.
+    s.pictures = d.getBoolOr("pictures", true);
 
     d.warnUnused({"scale", "domain", "periodic", "seed", "volumeFraction", "method", "radius", "position",
                   "compactFilterCoeffs", "densifyCoeffs", "voxels", "voxelFormats", "stl", "stlRefinement", "poreNetwork",
-                  "flowDirection"});
+                  "flowDirection", "pictures"});
     return s;
 }
 

@@ -121,7 +121,22 @@ Json poreNetworkReport(const Packing& packing, const PackSettings& s, const Dict
     return j;
 }
 
-void packSpheres(const CaseOptions& options, const PoreNetworkSummary& poreNetwork)
+Json packingPictureReport(const PackSettings& s, const std::filesystem::path& packingCsv,
+                          const std::filesystem::path& png, const PackingPicture& picture)
+{
+    if (!s.pictures) return Json{{"made", false}, {"reason", "pictures false"}};
+    if (!picture)
+        return Json{{"made", false}, {"reason", "this program is built without the renderer; run the packSpheres application"}};
+    const auto t = Clock::now();
+    const RenderOutcome outcome = picture(packingCsv, png);
+    if (!outcome) {
+        warning("packSpheres: no picture of the packing: " + outcome.reason);
+        return Json{{"made", false}, {"reason", outcome.reason}};
+    }
+    return Json{{"made", true}, {"file", png.filename().string()}, {"seconds", secondsSince(t)}};
+}
+
+void packSpheres(const CaseOptions& options, const PoreNetworkSummary& poreNetwork, const PackingPicture& picture)
 {
     const auto start = Clock::now();
     const Dictionary dict = Dictionary::readFile(options.dictPath("packDict"));
@@ -132,7 +147,6 @@ void packSpheres(const CaseOptions& options, const PoreNetworkSummary& poreNetwo
     Json report = packingReport(packing, s, generation);
     report["poreNetwork"] = poreNetworkReport(packing, s, dict, poreNetwork);
     for (const auto& w : report["warnings"]) warning("packSpheres: " + w.get<std::string>());
-    const std::string markdown = reportMarkdown(report);
     const double triangles = double(packing.spheres.size()) * 20.0 * std::pow(4.0, s.stlRefinement);
     const bool writeStl = s.writeStl.value_or(triangles <= maxAutoStlTriangles);
     if (!s.writeStl && !writeStl)
@@ -170,8 +184,11 @@ void packSpheres(const CaseOptions& options, const PoreNetworkSummary& poreNetwo
             }
         }
     }
+    // The picture is drawn from the packing.csv just written; the report says if it could not be.
+    report["picture"] = packingPictureReport(s, dir / "constant/packing.csv", dir / "postProcessing/packSpheres/packing.png",
+                                             picture);
     writeJson(dir / "postProcessing/packSpheres/report.json", report);
-    writeTextFile(dir / "postProcessing/packSpheres/report.md", markdown);
+    writeTextFile(dir / "postProcessing/packSpheres/report.md", reportMarkdown(report));
 
     info("packSpheres: " + std::to_string(packing.spheres.size()) + " spheres, volume fraction "
          + formatNumber(packing.volumeFraction(), 5)
@@ -179,7 +196,8 @@ void packSpheres(const CaseOptions& options, const PoreNetworkSummary& poreNetwo
          + ", " + formatNumber(report["contacts"]["meanCoordinationGap5Percent"].get<double>(), 3) + " neighbours per sphere within a 5 % gap, "
          + formatNumber(secondsSince(start), 3) + " s");
     info("packSpheres: wrote constant/packing.{csv,vtp}" + std::string(writeStl ? ", constant/triSurface/packing.stl" : "")
-         + voxelFiles + ", postProcessing/packSpheres/report.{json,md}");
+         + voxelFiles + ", postProcessing/packSpheres/report.{json,md}"
+         + (report["picture"]["made"].get<bool>() ? std::string(", packing.png") : std::string()));
 }
 
 } // namespace packfoam

@@ -244,6 +244,7 @@ std::string reportMarkdown(const Json& r)
         m << "| bond-orientational order Q6 (pairs with gap < 5 %; fcc 0.57; random directions "
           << num(c["bondOrderQ6Random"], 3) << " over these " << c["bondOrderQ6Bonds"].get<std::size_t>() << " bonds) | "
           << num(c["bondOrderQ6"], 3) << " |\n";
+    if (r.contains("picture")) m << pictureMarkdown(r["picture"]);
     if (r.contains("warnings") && !r["warnings"].empty()) {
         m << "\n## Warnings\n\n";
         for (const auto& w : r["warnings"]) m << "- " << w.get<std::string>() << "\n";
@@ -292,6 +293,14 @@ std::string reportMarkdown(const Json& r)
     }
     m << poreNetworkMarkdown(r.contains("poreNetwork") ? r["poreNetwork"] : Json());
     return m.str();
+}
+
+std::string pictureMarkdown(const Json& p)
+{
+    if (!p.is_object()) return {};
+    if (p.value("made", false))
+        return "\n![The packing: spheres coloured by radius](" + p.value("file", std::string("packing.png")) + ")\n";
+    return "\nNo picture of the packing: " + p.value("reason", std::string("not drawn")) + ".\n";
 }
 
 std::string poreNetworkMarkdown(const Json& n)

@@ -1,12 +1,13 @@
 // Tests utilities/src/PermeabilityReport.cpp: the Zick & Homsy (1982) and Kozeny–Carman
 // references, file patterns, missing and unconverged runs, Richardson extrapolation (Celik et
 // al. 2008) on manufactured series, the written report, its checks and its gnuplot plots, and a
-// run's permeability tensor.
+// run's permeability tensor, and the pictures (drawn, or a line saying why not).
 #include "packfoam/core/AtomicFile.hpp"
 #include "packfoam/core/Dictionary.hpp"
 #include "packfoam/core/Error.hpp"
 #include "packfoam/core/Json.hpp"
 #include "packfoam/core/Packing.hpp"
+#include "packfoam/core/VtkWriter.hpp"
 #include "packfoam/foam/PermeabilityReport.hpp"
 
 #include <gtest/gtest.h>
@@ -423,4 +424,92 @@ TEST(PermeabilityReport, GnuplotMakesBothPictures)
         in.read(magic, 4);
         EXPECT_EQ(std::string(magic + 1, 3), "PNG") << png;
     }
+}
+
+namespace {
+
+/// An LBM run along z with a small fields.vti (a solid column in a uniform flow) beside it.
+void writeLbmRunWithFields(const fs::path& caseDir, int resolution, double k, bool converged)
+{
+    writeLbmRun(caseDir, resolution, k, converged, 1.0);
+    const fs::path json = caseDir / "postProcessing" / "lbmPermeability" / "permeability.json";
+    Json j = readJson(json);
+    j["flowDirection"] = "z";
+    writeJson(json, j);
+    constexpr int n = 6;
+    std::vector<float> velocity(3 * n * n * n, 0.0f);
+    std::vector<std::uint8_t> solid(n * n * n, 0);
+    for (int c = 0; c < n * n * n; ++c) {
+        const int i = c % n, jj = (c / n) % n;
+        solid[c] = (i == 2 || i == 3) && (jj == 2 || jj == 3);
+        if (!solid[c]) velocity[3 * c + 2] = float(1 + i);
+    }
+    writeVti(caseDir / "postProcessing" / "lbmPermeability" / "fields.vti", {n, n, n}, {1e-4, 1e-4, 1e-4}, {0, 0, 0},
+             {{"velocityOverDarcyVelocity", 3, velocity}, {"solid", 1, solid}});
+}
+
+ReportSettings pictureReport(const TempDir& t)
+{
+    writePackingCsv(t.path() / "constant" / "packing.csv", simpleCubic(0.2, true));
+    writeTextFile(t.path() / "system" / "reportDict",
+                  "results ( \"lbm-*/postProcessing/lbmPermeability/permeability.json\" );\nplots false;\n");
+    return readReportSettings(Dictionary::readFile(t.path() / "system" / "reportDict"), t.path());
+}
+
+} // namespace
+
+TEST(PermeabilityReportPictures, MissingRendererIsALineAndTheRestIsWritten)
+{
+    TempDir t;
+    writeLbmRunWithFields(t.path() / "lbm-16", 16, 1e-9, true);
+    ReportSettings s = pictureReport(t);
+    s.renderer.program = (t.path() / "nowhere" / "renderPictures").string();
+    const Json j = writePermeabilityReport(s);
+    const std::string md = readTextFile(s.outputDir / "report.md");
+    EXPECT_NE(md.find("## Pictures"), std::string::npos) << md;
+    EXPECT_NE(md.find("No picture: The packing (constant/packing.csv)"), std::string::npos) << md;
+    EXPECT_NE(md.find("renderPictures is not an executable at"), std::string::npos) << md;
+    EXPECT_NE(md.find("| lbm-16 | lbm TRT |"), std::string::npos) << md; // the table is there
+    ASSERT_EQ(j["pictures"].size(), 2u);
+    for (const Json& p : j["pictures"]) EXPECT_TRUE(p.contains("reason")) << p.dump();
+    EXPECT_FALSE(fs::exists(s.outputDir / "packing.png"));
+}
+
+TEST(PermeabilityReportPictures, AnLbmRunWithoutFieldsSaysSoAndPicturesFalseDrawsNothing)
+{
+    TempDir t;
+    writeLbmRun(t.path() / "lbm-16", 16, 1e-9, true, 1.0);
+    ReportSettings s = pictureReport(t);
+    s.renderer.program = (t.path() / "nowhere" / "renderPictures").string();
+    writePermeabilityReport(s);
+    EXPECT_NE(readTextFile(s.outputDir / "report.md").find("no LBM run wrote its fields (lbmDict writeFields true"),
+              std::string::npos);
+    s.pictures = false;
+    const Json j = writePermeabilityReport(s);
+    EXPECT_EQ(readTextFile(s.outputDir / "report.md").find("## Pictures"), std::string::npos);
+    EXPECT_TRUE(j["pictures"].empty());
+}
+
+TEST(PermeabilityReportPictures, DrawsThePackingAndTheFinestUsableRunsVelocity)
+{
+    if (const std::string why = test::noDisplayReason(); !why.empty()) GTEST_SKIP() << why;
+    TempDir t;
+    writeLbmRunWithFields(t.path() / "lbm-16", 16, 1.02e-9, true);
+    writeLbmRunWithFields(t.path() / "lbm-24", 24, 1.01e-9, true);
+    writeLbmRunWithFields(t.path() / "lbm-32", 32, 1.5e-9, false); // finer, but not converged
+    ReportSettings s = pictureReport(t);
+    s.renderer = test::testRenderer(240, 180);
+    const Json j = writePermeabilityReport(s);
+    const std::string md = readTextFile(s.outputDir / "report.md");
+    EXPECT_NE(md.find("](packing.png)"), std::string::npos) << md;
+    EXPECT_NE(md.find("](velocity.png)"), std::string::npos) << md;
+    EXPECT_NE(md.find("middle plane of lbm-24 (fields.vti, flow along z)"), std::string::npos) << md;
+    for (const char* png : {"packing.png", "velocity.png"}) {
+        std::ifstream in(s.outputDir / png, std::ios::binary);
+        char magic[4] = {};
+        in.read(magic, 4);
+        EXPECT_EQ(std::string(magic + 1, 3), "PNG") << png;
+    }
+    ASSERT_EQ(j["pictures"].size(), 2u);
+    EXPECT_EQ(j["pictures"][1]["file"], "velocity.png");
 }

@@ -144,3 +144,49 @@ TEST_F(PackSpheresCase, DensifyReachesARandomCloseTargetAndKeepsTheSizeLaw)
     // Below jamming the spheres need not touch, but a dense pack has many near neighbours.
     EXPECT_GT(r["contacts"]["meanCoordinationGap5Percent"].get<double>(), 4.0);
 }
+
+// The picture of the report: drawn by the callback the app passes (renderPictures); a renderer
+// that cannot run leaves the report whole, with one line saying why.
+TEST_F(PackSpheresCase, ReportSurvivesAMissingRendererAndSaysSo)
+{
+    CaseOptions o;
+    o.caseDir = dir_;
+    RendererOptions missing;
+    missing.program = (dir_ / "nowhere/renderPictures").string();
+    packSpheres(o, {}, [&](const fs::path& csv, const fs::path& png) { return renderPackingPicture(csv, png, missing); });
+    for (const char* f : outputs) EXPECT_TRUE(fs::exists(dir_ / f)) << f;
+    EXPECT_FALSE(fs::exists(dir_ / "postProcessing/packSpheres/packing.png"));
+    const std::string md = readTextFile(dir_ / "postProcessing/packSpheres/report.md");
+    EXPECT_THAT(md, HasSubstr("No picture of the packing: renderPictures is not an executable at"));
+    EXPECT_THAT(md, HasSubstr("## Sizes")); // the rest is there
+    const Json r = readJson(dir_ / "postProcessing/packSpheres/report.json");
+    EXPECT_FALSE(r["picture"]["made"].get<bool>());
+}
+
+TEST_F(PackSpheresCase, PicturesFalseDrawsNothing)
+{
+    writeDict(goodDict + "pictures false;\n");
+    CaseOptions o;
+    o.caseDir = dir_;
+    bool called = false;
+    packSpheres(o, {}, [&](const fs::path&, const fs::path&) {
+        called = true;
+        return RenderOutcome{};
+    });
+    EXPECT_FALSE(called);
+    EXPECT_THAT(readTextFile(dir_ / "postProcessing/packSpheres/report.md"), HasSubstr("No picture of the packing: pictures false."));
+}
+
+TEST_F(PackSpheresCase, ReportShowsThePicture)
+{
+    if (const std::string why = test::noDisplayReason(); !why.empty()) GTEST_SKIP() << why;
+    CaseOptions o;
+    o.caseDir = dir_;
+    packSpheres(o, {}, [](const fs::path& csv, const fs::path& png) {
+        return renderPackingPicture(csv, png, test::testRenderer(240, 180));
+    });
+    EXPECT_GT(fs::file_size(dir_ / "postProcessing/packSpheres/packing.png"), 0u);
+    EXPECT_THAT(readTextFile(dir_ / "postProcessing/packSpheres/report.md"),
+                HasSubstr("![The packing: spheres coloured by radius](packing.png)"));
+    EXPECT_TRUE(readJson(dir_ / "postProcessing/packSpheres/report.json")["picture"]["made"].get<bool>());
+}

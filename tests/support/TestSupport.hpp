@@ -1,14 +1,17 @@
 // Helpers that several test files share: scratch folders, a fixture with a case folder, the
-// message of an expected error, and the simple cubic cell.
+// message of an expected error, the simple cubic cell, and the renderer of this build.
 #pragma once
 
+#include "packfoam/core/Executable.hpp"
 #include "packfoam/core/Packing.hpp"
+#include "packfoam/core/Renderer.hpp"
 
 #include <gtest/gtest.h>
 
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <exception>
 #include <filesystem>
 #include <numbers>
@@ -85,6 +88,27 @@ inline Packing simpleCubicCell(double c, bool periodic = true, double L = 1e-3)
     p.box.periodic = {periodic, periodic, periodic};
     p.spheres.push_back({{L / 2, L / 2, L / 2}, simpleCubicRadius(c, L)});
     return p;
+}
+
+/// Why no picture can be drawn here (neither DISPLAY nor xvfb-run), or empty: the message of a
+/// GTEST_SKIP in the tests that render.
+inline std::string noDisplayReason()
+{
+    const char* display = std::getenv("DISPLAY");
+    if ((display && *display) || findExecutable("xvfb-run")) return {};
+    return "no DISPLAY and no xvfb-run on PATH: VTK cannot render here; install xvfb and xauth "
+           "('apt-get install -y xvfb xauth') to run this test";
+}
+
+/// The renderPictures of this build (build/bin), drawing small pictures.
+inline RendererOptions testRenderer(int width = 320, int height = 240)
+{
+    RendererOptions o;
+    o.program = std::string(PACKFOAM_BIN_DIR) + "/renderPictures";
+    o.width = width;
+    o.height = height;
+    o.timeoutSeconds = 120;
+    return o;
 }
 
 } // namespace packfoam::test

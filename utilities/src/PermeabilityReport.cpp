@@ -198,6 +198,7 @@ ReportRow rowFromJson(const Json& j, const std::string& name, const fs::path& fi
     r.steps = numberOf(j, "steps");
     if (!r.steps) r.steps = numberOf(j, "iterations");
     if (j.contains("note") && j["note"].is_string()) r.note = j["note"].get<std::string>();
+    if (j.contains("flowDirection") && j["flowDirection"].is_string()) r.flowDirection = j["flowDirection"].get<std::string>();
     if (r.permeability && !std::isfinite(*r.permeability)) r.permeability.reset();
     if (j.contains("tensor")) r.tensor = tensorFromJson(j, file);
     return r;
@@ -278,7 +279,8 @@ Json writePermeabilityReport(const ReportSettings& settings)
     const auto convergence = computeGridConvergence(rows);
     fs::create_directories(settings.outputDir);
     const auto plots = writePlots(settings.outputDir, rows, settings.reference, settings.plots);
-    writeTextFile(settings.outputDir / "report.md", formatReportMarkdown(settings, rows, convergence, plots));
+    const auto pictures = drawReportPictures(settings, rows, settings.outputDir);
+    writeTextFile(settings.outputDir / "report.md", formatReportMarkdown(settings, rows, convergence, plots, pictures));
 
     Json j;
     j["title"] = settings.title;
@@ -331,6 +333,11 @@ Json writePermeabilityReport(const ReportSettings& settings)
                         {"resolutions", g.resolutions}});
     j["gridConvergence"] = conv;
     j["plots"] = plots;
+    Json drawn = Json::array();
+    for (const ReportPicture& p : pictures)
+        drawn.push_back(p.file.empty() ? Json{{"caption", p.caption}, {"reason", p.reason}}
+                                       : Json{{"caption", p.caption}, {"file", p.file}});
+    j["pictures"] = drawn;
     writeJson(settings.outputDir / "report.json", j);
 
     std::string failures;

@@ -1,5 +1,5 @@
 // system/reportDict: the results to gather (paths with wildcards, each with its own reference
-// where given), the report's reference, plots, output, maxError and requireAll. Errors name the
+// where given), the report's reference, plots, pictures, output, maxError and requireAll. Errors name the
 // entry's file:line.
 #include "packfoam/foam/PermeabilityReport.hpp"
 
@@ -78,6 +78,11 @@ ReportSettings readReportSettings(const Dictionary& dict, const fs::path& caseDi
     s.caseDir = caseDir;
     if (auto t = dict.findWord("title")) s.title = *t;
     s.plots = dict.getBoolOr("plots", true);
+    // pictures: bool; draw packing.png (the case's spheres coloured by radius) and velocity.png
+    // (|u| / U_Darcy on the middle plane of the finest LBM run with fields) with the renderPictures
+    // program, under xvfb-run without a display; default true. One that cannot be drawn is a line
+    // of report.md saying why; the rest of the report is written.
+    s.pictures = dict.getBoolOr("pictures", true);
     s.outputDir = caseDir / "postProcessing" / "permeabilityReport";
     if (auto o = dict.findWord("output")) s.outputDir = caseDir / *o;
 
@@ -85,7 +90,7 @@ ReportSettings readReportSettings(const Dictionary& dict, const fs::path& caseDi
     if (const Dictionary* ref = dict.findDict("reference")) s.reference = readReference(*ref, caseDir);
     s.maxError = dict.findScalar("maxError", Range::positive());
     s.requireAll = dict.getBoolOr("requireAll", false);
-    dict.warnUnused({"FoamFile", "title", "results", "reference", "plots", "output", "maxError", "requireAll"});
+    dict.warnUnused({"FoamFile", "title", "results", "reference", "plots", "pictures", "output", "maxError", "requireAll"});
     return s;
 }
 

@@ -1,4 +1,4 @@
-// report.md (the table, the references, the methods' agreement, the grid convergence) and the
+// report.md (the table, the pictures, the references, the methods' agreement, the grid convergence) and the
 // gnuplot pictures of error against wall time and k against resolution.
 #include "packfoam/foam/PermeabilityReport.hpp"
 
@@ -53,7 +53,8 @@ std::string gnuplotQuoted(const std::string& text)
 } // namespace
 
 std::string formatReportMarkdown(const ReportSettings& settings, const std::vector<ReportRow>& rows,
-                                 const std::vector<GridConvergence>& convergence, const std::vector<std::string>& plots)
+                                 const std::vector<GridConvergence>& convergence, const std::vector<std::string>& plots,
+                                 const std::vector<ReportPicture>& pictures)
 {
     std::ostringstream md;
     md << "# " << settings.title << "\n\n";
@@ -105,6 +106,14 @@ std::string formatReportMarkdown(const ReportSettings& settings, const std::vect
     for (const ReportRow& r : rows)
         if (!r.note.empty()) md << "- " << r.name << ": " << r.note << "\n";
     if (std::any_of(rows.begin(), rows.end(), [](const ReportRow& r) { return !r.note.empty(); })) md << "\n";
+
+    if (!pictures.empty()) {
+        md << "## Pictures\n\n";
+        for (const ReportPicture& p : pictures) {
+            if (!p.file.empty()) md << "![" << p.caption << "](" << p.file << ")\n\n" << p.caption << ".\n\n";
+            else md << "No picture: " << p.caption << ": " << p.reason << ".\n\n";
+        }
+    }
 
     if (std::any_of(rows.begin(), rows.end(), [](const ReportRow& r) { return r.tensor.has_value(); })) {
         md << "## Permeability tensors\n\n"

@@ -54,6 +54,7 @@ struct PackSettings {
     int stlRefinement = 2;               ///< icosphere subdivisions (20·4^n triangles per sphere)
     PoreNetworkMode poreNetwork = PoreNetworkMode::Auto; ///< pore network in the report
     int flowAxis = 2;                    ///< axis of the network's transport figures (0 x, 1 y, 2 z)
+    bool pictures = true;                ///< the report's picture of the packing (renderPictures)
 };
 
 /// Reads and checks a packDict; throws InputError naming file:line, key, value and the fix.

@@ -1,14 +1,17 @@
 // The packSpheres application as library calls: generate a verified packing from the
 // settings of a packDict, and the whole run (read, generate, report, write). The pore network
-// of the report comes through a callback, so that the generator does not depend on pores/.
+// and the picture of the report come through callbacks, so that the generator depends on
+// neither pores/ nor the renderer.
 #pragma once
 
 #include "packfoam/core/AppArgs.hpp"
 #include "packfoam/core/Dictionary.hpp"
 #include "packfoam/core/Json.hpp"
 #include "packfoam/core/Packing.hpp"
+#include "packfoam/core/Renderer.hpp"
 #include "packfoam/generator/PackSettings.hpp"
 
+#include <filesystem>
 #include <functional>
 #include <optional>
 #include <string>
@@ -41,10 +44,23 @@ std::optional<std::string> poreNetworkSkipReason(const PackSettings& settings, s
 Json poreNetworkReport(const Packing& packing, const PackSettings& settings, const Dictionary& dict,
                        const PoreNetworkSummary& summary);
 
+/// Draws the picture of a written packing.csv into a PNG; the packSpheres app passes core's
+/// renderPackingPicture (the renderPictures program).
+using PackingPicture = std::function<RenderOutcome(const std::filesystem::path& packingCsv,
+                                                   const std::filesystem::path& png)>;
+
+/// The report's "picture" object: {"made": true, "file": "packing.png"}, or {"made": false,
+/// "reason": ...} for `pictures false`, no callback, or a picture that could not be drawn (warned
+/// about; the report is written all the same). Draws into `png` when asked.
+Json packingPictureReport(const PackSettings& settings, const std::filesystem::path& packingCsv,
+                          const std::filesystem::path& png, const PackingPicture& picture);
+
 /// Reads <case>/system/packDict (or -dict), generates and verifies the packing, and writes
 /// every output listed in docs/Design.md ("What each app reads and writes"). Nothing is written
 /// unless generation and checks succeed.
-/// `poreNetwork` (may be empty) adds the pore network to the report (packDict key poreNetwork).
-void packSpheres(const CaseOptions& options, const PoreNetworkSummary& poreNetwork = {});
+/// `poreNetwork` (may be empty) adds the pore network to the report (packDict key poreNetwork);
+/// `picture` (may be empty) draws postProcessing/packSpheres/packing.png (packDict key pictures).
+void packSpheres(const CaseOptions& options, const PoreNetworkSummary& poreNetwork = {},
+                 const PackingPicture& picture = {});
 
 } // namespace packfoam

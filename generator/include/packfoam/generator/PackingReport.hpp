@@ -19,8 +19,13 @@ namespace packfoam {
 /// (Kolmogorov-Smirnov p < 0.01 by number); packSpheres prints each.
 Json packingReport(const Packing& packing, const PackSettings& settings, const Json& generation);
 
-/// report.md: the same figures as tables for a reader, the report's "poreNetwork" last.
+/// report.md: the same figures as tables for a reader, the report's "picture" after the first
+/// table, its "poreNetwork" last.
 std::string reportMarkdown(const Json& report);
+
+/// report.md's picture section: the image (`picture` {"made": true, "file": ...}), or one line
+/// saying why there is none; nothing for a report without "picture".
+std::string pictureMarkdown(const Json& picture);
 
 /// report.md's pore-network section: the definitions of r_min, r_max, tortuosity and kappaHat
 /// and their values, or why the network was not computed (`network` null or "computed": false).

@@ -7,6 +7,7 @@
 #include "packfoam/core/EnumNames.hpp"
 #include "packfoam/core/Json.hpp"
 #include "packfoam/core/PoreSpaceMeasures.hpp"
+#include "packfoam/core/Renderer.hpp"
 
 #include <array>
 #include <filesystem>
@@ -48,6 +49,7 @@ struct ReportInput {
 ///                ( "b/postProcessing/lbmPermeability/permeability.json" 5.2e-10 ) );
 ///   reference  { type value|zickHomsy|kozenyCarman; value 1e-10; source "..."; packing "constant/packing.csv"; }
 ///   plots      true;                          // run gnuplot (default true)
+///   pictures   true;                          // draw the packing and the LBM's velocity (default true)
 ///   output     "postProcessing/permeabilityReport"; // relative to the case
 ///   maxError   0.1;     // optional: fail (after writing) when a converged run is further off its reference
 ///   requireAll false;   // fail (after writing) when a case is missing, unconverged or blocked
@@ -57,6 +59,8 @@ struct ReportSettings {
     std::vector<ReportInput> inputs;
     std::optional<ReferenceValue> reference;
     bool plots = true;
+    bool pictures = true; ///< packing.png and velocity.png through the renderPictures program
+    RendererOptions renderer; ///< how renderPictures is found and run (not a reportDict key)
     std::filesystem::path outputDir; ///< absolute or relative to the working folder
     std::optional<double> maxError;  ///< relative; checked on usable rows with a reference
     bool requireAll = false;
@@ -91,6 +95,7 @@ struct ReportRow {
     std::optional<double> connectedPorosity;
     std::optional<ReferenceValue> reference; ///< the row's own or the report's reference
     std::string note;
+    std::string flowDirection; ///< permeability.json's "x", "y", "z" or "all", where given
     /// A run of the three axes: its tensor (then `permeability` is the mean of its diagonal).
     std::optional<ReportTensor> tensor;
 
@@ -155,10 +160,26 @@ struct SeriesFinest {
 /// appear in `rows`: where no exact answer exists, the methods' agreement is the check.
 std::vector<SeriesFinest> solverAgreement(const std::vector<ReportRow>& rows);
 
-/// report.md text: the table, the grid convergence, the plots' file names (those that exist).
+/// A picture of the report: drawn (`file`, relative to the report) or not (`reason`, one line).
+struct ReportPicture {
+    std::string caption;
+    std::string file;   ///< empty when not drawn
+    std::string reason; ///< why not, with what is missing and how to install it
+};
+
+/// The pictures: the packing (the case's constant/packing.csv, else the first row's case's) and
+/// |u| / U_Darcy on the middle plane of the finest usable LBM run that wrote its fields, each drawn
+/// into `dir` by settings.renderer. A picture that cannot be drawn is an entry with its reason and
+/// a warning, never an error; no packing or no LBM run gives no entry (an LBM run without fields, one
+/// that says so). Nothing with `pictures false`.
+std::vector<ReportPicture> drawReportPictures(const ReportSettings& settings, const std::vector<ReportRow>& rows,
+                                              const std::filesystem::path& dir);
+
+/// report.md text: the table, the pictures, the grid convergence, the plots' file names (those that exist).
 std::string formatReportMarkdown(const ReportSettings& settings, const std::vector<ReportRow>& rows,
                                  const std::vector<GridConvergence>& convergence,
-                                 const std::vector<std::string>& plots);
+                                 const std::vector<std::string>& plots,
+                                 const std::vector<ReportPicture>& pictures = {});
 
 /// Writes the data files and gnuplot scripts into dir and runs gnuplot (when on PATH).
 /// Returns the PNG file names made; a missing gnuplot gives a warning, not an error.

@@ -1,0 +1,53 @@
+// Pictures for the reports, drawn with VTK off screen: a packing's spheres coloured by radius,
+// and the velocity magnitude on the middle plane of an LBM fields .vti. Debian's VTK draws
+// through X11 and aborts the process without a display: only the renderPictures program calls
+// the draw functions (under xvfb-run), the reports run it through core's runRenderer.
+#pragma once
+
+#include "packfoam/core/Packing.hpp"
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace packfoam::render {
+
+/// A picture's size in pixels.
+struct PictureSize {
+    int width = 1200;
+    int height = 900;
+};
+
+/// "1200x900" to a size; InputError unless both are whole numbers in [16, 8192].
+PictureSize parsePictureSize(const std::string& text);
+
+/// One plane of cells cut from a fields .vti, laid out for the picture: the flow axis runs
+/// left to right (`horizontal`), the next axis bottom to top (`vertical`).
+struct VelocitySlice {
+    int flowAxis = 0;   ///< 0 x, 1 y, 2 z: the picture's horizontal axis
+    int verticalAxis = 1;
+    int normalAxis = 2;
+    int cells[2] = {0, 0};   ///< along horizontal, vertical
+    int layer = 0;           ///< the cell layer along normalAxis (the middle one)
+    double spacing[2] = {0, 0}; ///< [m]
+    double origin[2] = {0, 0};  ///< lowest corner in the picture's plane [m]
+    double position = 0;        ///< the plane's centre along normalAxis [m]
+    /// |u| / U_Darcy per cell, horizontal fastest; NaN on solid cells.
+    std::vector<double> speed;
+    double maxSpeed = 0; ///< over the fluid cells of the plane
+};
+
+/// Reads `fieldsVti` (lbmPermeability's velocityOverDarcyVelocity and solid, docs/lbm.md) and cuts
+/// the middle layer across the plane holding the flow axis. IoError if the file is missing or
+/// unreadable, InputError if an array is missing or has the wrong size.
+VelocitySlice readVelocitySlice(const std::filesystem::path& fieldsVti, int flowAxis);
+
+/// Draws the packing (spheres coloured by radius with a scale in mm, the box, a 3/4 view, white
+/// background) into `png`. Needs a display (see the file's opening).
+void drawPacking(const Packing& packing, const std::filesystem::path& png, PictureSize size = {});
+
+/// Draws the slice (|u| / U_Darcy coloured with its scale, solid grey, the flow direction in the
+/// title) into `png`. Needs a display.
+void drawVelocitySlice(const VelocitySlice& slice, const std::filesystem::path& png, PictureSize size = {});
+
+} // namespace packfoam::render

@@ -1,0 +1,109 @@
+// The packing picture: one sphere glyph per centre, scaled and coloured by its radius (mm), the
+// box's outline, seen from a 3/4 view above the (+x, -y) corner.
+#include "Scene.hpp"
+
+#include "packfoam/core/Error.hpp"
+#include "packfoam/core/Log.hpp"
+
+#include <vtkActor.h>
+#include <vtkCamera.h>
+#include <vtkColorTransferFunction.h>
+#include <vtkDoubleArray.h>
+#include <vtkGlyph3DMapper.h>
+#include <vtkNew.h>
+#include <vtkOutlineSource.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
+#include <vtkRenderer.h>
+#include <vtkSphereSource.h>
+
+#include <cmath>
+
+namespace packfoam::render {
+
+namespace {
+
+constexpr double mm = 1e3; // the picture is drawn in millimetres
+
+std::string boxLine(const Packing& p)
+{
+    std::string periodic;
+    for (int a = 0; a < 3; ++a)
+        if (p.box.periodic[a]) periodic += "xyz"[a];
+    return formatNumber(p.box.length.x * mm, 4) + " x " + formatNumber(p.box.length.y * mm, 4) + " x " +
+           formatNumber(p.box.length.z * mm, 4) + " mm box, " +
+           (periodic.empty() ? std::string("walled") : "periodic along " + periodic);
+}
+
+} // namespace
+
+void drawPacking(const Packing& packing, const std::filesystem::path& png, PictureSize size)
+{
+    if (packing.spheres.empty()) throw InputError("the packing has no spheres to draw.");
+    vtkNew<vtkPoints> centres;
+    vtkNew<vtkDoubleArray> radius;
+    radius->SetName("radius");
+    for (const Sphere& s : packing.spheres) {
+        centres->InsertNextPoint(s.centre.x * mm, s.centre.y * mm, s.centre.z * mm);
+        radius->InsertNextValue(s.radius * mm);
+    }
+    vtkNew<vtkPolyData> points;
+    points->SetPoints(centres);
+    points->GetPointData()->AddArray(radius);
+
+    // Finer spheres for a few, coarser for very many: the picture stays smooth and cheap.
+    const int facets = packing.spheres.size() > 20000 ? 12 : packing.spheres.size() > 2000 ? 20 : 32;
+    vtkNew<vtkSphereSource> sphere;
+    sphere->SetRadius(1.0);
+    sphere->SetThetaResolution(facets);
+    sphere->SetPhiResolution(facets / 2 + 2);
+    const auto colours = detail::radiusMap(packing.minRadius() * mm, packing.maxRadius() * mm);
+    vtkNew<vtkGlyph3DMapper> glyphs;
+    glyphs->SetInputData(points);
+    glyphs->SetSourceConnection(sphere->GetOutputPort());
+    glyphs->SetScaleArray("radius");
+    glyphs->SetScaleModeToScaleByMagnitude();
+    glyphs->SetScaleFactor(1.0);
+    glyphs->SetScalarModeToUsePointFieldData();
+    glyphs->SelectColorArray("radius");
+    glyphs->SetLookupTable(colours);
+    glyphs->UseLookupTableScalarRangeOn();
+    glyphs->ScalarVisibilityOn();
+    vtkNew<vtkActor> spheres;
+    spheres->SetMapper(glyphs);
+    spheres->GetProperty()->SetSpecular(0.3);
+    spheres->GetProperty()->SetSpecularPower(30);
+
+    const Vec3& L = packing.box.length;
+    vtkNew<vtkOutlineSource> outline;
+    outline->SetBounds(0, L.x * mm, 0, L.y * mm, 0, L.z * mm);
+    vtkNew<vtkPolyDataMapper> outlineMapper;
+    outlineMapper->SetInputConnection(outline->GetOutputPort());
+    vtkNew<vtkActor> box;
+    box->SetMapper(outlineMapper);
+    box->GetProperty()->SetColor(0, 0, 0);
+    box->GetProperty()->SetLineWidth(2.0);
+
+    auto renderer = detail::whiteRenderer();
+    renderer->AddActor(spheres);
+    renderer->AddActor(box);
+    detail::addTitleAndBar(renderer, std::to_string(packing.spheres.size()) + " spheres, volume fraction " +
+                                         formatNumber(packing.volumeFraction(), 4) + "\n" + boxLine(packing),
+                           colours, "radius [mm]");
+
+    // The 3/4 view: from above the (+x, -y) corner, z up, the whole box in view.
+    const double c[3] = {0.5 * L.x * mm, 0.5 * L.y * mm, 0.5 * L.z * mm};
+    vtkCamera* camera = renderer->GetActiveCamera();
+    camera->SetFocalPoint(c);
+    camera->SetPosition(c[0] + 1.6 * L.x * mm, c[1] - 2.2 * L.y * mm, c[2] + 1.3 * L.z * mm);
+    camera->SetViewUp(0, 0, 1);
+    renderer->ResetCamera();
+    camera->Zoom(1.15);
+    renderer->ResetCameraClippingRange();
+    detail::writePicture(renderer, size, png);
+}
+
+} // namespace packfoam::render

@@ -1,0 +1,76 @@
+// Tests of render/src/PackingPicture.cpp through the renderPictures program (drawing in-process
+// would abort without a display): the PNG has the size asked for, is not all background, and
+// its spheres are coloured by radius (the smallest dark blue, the largest yellow).
+#include "packfoam/core/AtomicFile.hpp"
+#include "packfoam/core/Packing.hpp"
+#include "packfoam/core/Renderer.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "PictureSupport.hpp"
+#include "TestSupport.hpp"
+
+#include <filesystem>
+
+using namespace packfoam;
+namespace fs = std::filesystem;
+
+namespace {
+
+class PackingPictureTest : public test::CaseFolderTest {
+protected:
+    void SetUp() override
+    {
+        if (const std::string why = test::noDisplayReason(); !why.empty()) GTEST_SKIP() << why;
+        CaseFolderTest::SetUp();
+    }
+};
+
+bool bluish(int r, int g, int b) { return b > r + 60 && b > g + 20; }
+bool yellowish(int r, int g, int b) { return r > 180 && g > 170 && b < 110; }
+bool white(int r, int g, int b) { return r > 250 && g > 250 && b > 250; }
+
+TEST_F(PackingPictureTest, SpheresColouredByRadiusOnWhite)
+{
+    Packing p;
+    p.box.length = {1e-3, 1e-3, 1e-3};
+    p.spheres = {{{2.5e-4, 2.5e-4, 5e-4}, 1e-4}, {{7.5e-4, 7.5e-4, 5e-4}, 2e-4}, {{2.5e-4, 7.5e-4, 2.5e-4}, 1.5e-4}};
+    writePackingCsv(dir_ / "constant/packing.csv", p);
+    const fs::path png = dir_ / "packing.png";
+    const RenderOutcome r = renderPackingPicture(dir_ / "constant/packing.csv", png, test::testRenderer(320, 240));
+    ASSERT_TRUE(r.made) << r.reason;
+    ASSERT_GT(fs::file_size(png), 0u);
+    const test::Picture picture = test::readPicture(png);
+    EXPECT_EQ(picture.width, 320);
+    EXPECT_EQ(picture.height, 240);
+    const std::size_t all = picture.pixels.size();
+    // White background, and the spheres cover a fair part of the picture.
+    EXPECT_GT(picture.count(white), all / 4);
+    EXPECT_LT(picture.count(white), all * 19 / 20);
+    // The smallest sphere is drawn in the map's dark blue end, the largest in its yellow one.
+    EXPECT_GT(picture.count(bluish), 100u);
+    EXPECT_GT(picture.count(yellowish), 100u);
+}
+
+TEST_F(PackingPictureTest, OneRadiusStillDraws)
+{
+    const Packing p = test::simpleCubicCell(0.3, true);
+    writePackingCsv(dir_ / "packing.csv", p);
+    const RenderOutcome r = renderPackingPicture(dir_ / "packing.csv", dir_ / "one.png", test::testRenderer(200, 150));
+    ASSERT_TRUE(r.made) << r.reason;
+    const test::Picture picture = test::readPicture(dir_ / "one.png");
+    EXPECT_EQ(picture.width, 200);
+    EXPECT_LT(picture.count(white), picture.pixels.size() * 19 / 20);
+}
+
+TEST_F(PackingPictureTest, BadInputIsTheRenderersMessage)
+{
+    writeTextFile(dir_ / "packing.csv", "not a packing\n");
+    const RenderOutcome r = renderPackingPicture(dir_ / "packing.csv", dir_ / "bad.png", test::testRenderer());
+    EXPECT_FALSE(r.made);
+    EXPECT_THAT(r.reason, ::testing::HasSubstr("renderPictures failed (exit 1)"));
+    EXPECT_FALSE(fs::exists(dir_ / "bad.png"));
+}
+
+} // namespace
