@@ -90,9 +90,14 @@ void drawPacking(const Packing& packing, const std::filesystem::path& png, Pictu
     auto renderer = detail::whiteRenderer();
     renderer->AddActor(spheres);
     renderer->AddActor(box);
-    detail::addTitleAndBar(renderer, std::to_string(packing.spheres.size()) + " spheres, volume fraction " +
-                                         formatNumber(packing.volumeFraction(), 4) + "\n" + boxLine(packing),
-                           colours, "radius [mm]");
+    // Equal spheres get their radius in the title instead of a scale of one value.
+    const bool equal = packing.maxRadius() - packing.minRadius() <= 1e-9 * packing.maxRadius();
+    detail::addTitleAndBar(renderer,
+                           std::to_string(packing.spheres.size()) + (equal ? " equal spheres of radius " +
+                                                                                 formatNumber(packing.maxRadius() * mm, 4) + " mm"
+                                                                           : std::string(" spheres")) +
+                               ", volume fraction " + formatNumber(packing.volumeFraction(), 4) + "\n" + boxLine(packing),
+                           colours, equal ? std::string() : std::string("radius [mm]"));
 
     // The 3/4 view: from above the (+x, -y) corner, z up, the whole box in view.
     const double c[3] = {0.5 * L.x * mm, 0.5 * L.y * mm, 0.5 * L.z * mm};

@@ -86,6 +86,7 @@ void addTitleAndBar(vtkRenderer* renderer, const std::string& title, vtkScalarsT
     text->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
     text->GetPositionCoordinate()->SetValue(0.02, 0.97);
     renderer->AddActor2D(text);
+    if (barTitle.empty()) return;
 
     vtkNew<vtkScalarBarActor> bar;
     bar->SetLookupTable(colours);

@@ -27,7 +27,8 @@ vtkSmartPointer<vtkColorTransferFunction> radiusMap(double low, double high);
 /// over [low, high]: the speeds; NaN (the solid) grey.
 vtkSmartPointer<vtkColorTransferFunction> speedMap(double low, double high);
 
-/// Adds the title at the top left, black, and a vertical colour bar at the right.
+/// Adds the title at the top left, black, and a vertical colour bar at the right (none for an
+/// empty `barTitle`).
 void addTitleAndBar(vtkRenderer* renderer, const std::string& title, vtkScalarsToColors* colours,
                     const std::string& barTitle);
 

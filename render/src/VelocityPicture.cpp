@@ -145,7 +145,7 @@ void drawVelocitySlice(const VelocitySlice& s, const fs::path& png, PictureSize 
     const double width = s.cells[0] * s.spacing[0] * mm, height = s.cells[1] * s.spacing[1] * mm;
     const double aspect = 0.8 * double(size.width) / double(size.height); // the part left of the bar
     camera->SetParallelScale(0.5 * std::max(height, width / aspect) / 0.82);
-    camera->SetWindowCenter(0.12, -0.06);
+    camera->SetWindowCenter(0.10, 0.08); // left of the bar, below the title
     renderer->ResetCameraClippingRange();
     detail::writePicture(renderer, size, png);
 }
