@@ -5,6 +5,7 @@
 #include "packfoam/core/Executable.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <chrono>
 #include <cstdlib>
@@ -25,12 +26,31 @@ namespace fs = std::filesystem;
 
 namespace {
 
+/// `line` without terminal colour codes (ESC [ ... letter) and without the time and place VTK's
+/// log puts before "ERR| " or "WARN| ".
+std::string plainLine(const std::string& line)
+{
+    std::string out;
+    for (std::size_t i = 0; i < line.size(); ++i) {
+        if (line[i] == '\x1b' && i + 1 < line.size() && line[i + 1] == '[') {
+            i += 2;
+            while (i < line.size() && !std::isalpha(static_cast<unsigned char>(line[i]))) ++i;
+            continue;
+        }
+        out += line[i];
+    }
+    for (const char* tag : {"ERR| ", "WARN| "})
+        if (const auto at = out.find(tag); at != std::string::npos) out = out.substr(at + std::strlen(tag));
+    return out;
+}
+
 /// The last non-empty line of the child's output, at most 240 characters.
 std::string lastLine(const fs::path& log)
 {
     std::ifstream in(log);
     std::string line, last;
     while (std::getline(in, line)) {
+        line = plainLine(line);
         const auto end = line.find_last_not_of(" \t\r");
         if (end != std::string::npos) last = line.substr(0, end + 1);
     }
@@ -122,8 +142,12 @@ RenderOutcome runRenderer(const std::vector<std::string>& args, const fs::path& 
     }
     const std::string said = lastLine(log);
     const std::string quoted = said.empty() ? std::string() : ": " + said;
+    // VTK aborts when it cannot reach the display it is given.
+    const std::string displayHint =
+        needXvfb ? std::string() : std::string(" (DISPLAY=") + display + " is set: unset it to draw under xvfb-run)";
     if (WIFSIGNALED(status))
-        return {false, name + " was killed by signal " + std::to_string(WTERMSIG(status)) + quoted + "; see " + log.string()};
+        return {false, name + " was killed by signal " + std::to_string(WTERMSIG(status)) + quoted + displayHint + "; see " +
+                           log.string()};
     const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     if (code != 0)
         return {false, name + " failed (exit " + std::to_string(code) + ")" + quoted + "; see " + log.string()};

@@ -95,6 +95,20 @@ TEST_F(RendererTest, FailureQuotesTheLastLineAndKeepsTheLog)
     EXPECT_TRUE(fs::exists(dir_ / "v.png.log"));
 }
 
+TEST_F(RendererTest, AnAbortQuotesVtksMessageAndNamesTheDisplay)
+{
+    // What VTK prints (in colour, after its time and place) before it aborts without an X server.
+    const fs::path renderer =
+        script("renderer", "printf '\\033[31m2026-12-21 12:00:00.000 (0.063s) [3322] vtkXOpenGLRenderWindow.:464    ERR| "
+                           "vtkXOpenGLRenderWindow: bad X server connection. DISPLAY=:77. Aborting.\\n\\033[0m\\n'\n"
+                           "kill -ABRT $$\n");
+    const RenderOutcome r = runRenderer({}, dir_ / "v.png", options(renderer));
+    EXPECT_FALSE(r.made);
+    EXPECT_THAT(r.reason, HasSubstr("renderer was killed by signal 6: vtkXOpenGLRenderWindow: bad X server connection"));
+    EXPECT_THAT(r.reason, HasSubstr("(DISPLAY=:packfoam-test is set: unset it to draw under xvfb-run)"));
+    EXPECT_THAT(r.reason, ::testing::Not(HasSubstr("\x1b")));
+}
+
 TEST_F(RendererTest, ExitWithoutAPictureIsAFailure)
 {
     const fs::path renderer = script("renderer", "exit 0\n");

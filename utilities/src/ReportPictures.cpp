@@ -89,8 +89,8 @@ std::vector<ReportPicture> drawReportPictures(const ReportSettings& settings, co
     }
     if (best) {
         const fs::path png = dir / "velocity.png";
-        pictures.push_back(drawn("Velocity magnitude |u| / U_Darcy (U_Darcy the mean over the whole cross-section) on the "
-                                     "middle plane of " + best->name + " (" + fields->first.filename().string() + ", flow along " +
+        pictures.push_back(drawn("Velocity magnitude |u| / U_Darcy (U_Darcy: the flow rate over the whole cross-section) on "
+                                     "the middle plane of " + best->name + " (" + fields->first.filename().string() + ", flow along " +
                                      std::string(1, char('x' + fields->second)) + ")",
                                  png, renderVelocityPicture(fields->first, fields->second, png, settings.renderer)));
     } else if (anyLbm) {

@@ -110,7 +110,8 @@ std::string formatReportMarkdown(const ReportSettings& settings, const std::vect
     if (!pictures.empty()) {
         md << "## Pictures\n\n";
         for (const ReportPicture& p : pictures) {
-            if (!p.file.empty()) md << "![" << p.caption << "](" << p.file << ")\n\n" << p.caption << ".\n\n";
+            if (!p.file.empty())
+                md << "![" << fs::path(p.file).stem().string() << "](" << p.file << ")\n\n" << p.caption << ".\n\n";
             else md << "No picture: " << p.caption << ": " << p.reason << ".\n\n";
         }
     }
