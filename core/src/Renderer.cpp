@@ -3,6 +3,7 @@
 #include "packfoam/core/Renderer.hpp"
 
 #include "packfoam/core/Executable.hpp"
+#include "packfoam/core/Log.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -92,8 +93,10 @@ RenderOutcome runRenderer(const std::vector<std::string>& args, const fs::path& 
     if (needXvfb) {
         const auto xvfb = findExecutable("xvfb-run");
         if (!xvfb) return {false, std::string("no DISPLAY is set and xvfb-run is not on PATH; ") + xvfbInstallHint};
+        // -a looks for a free server number from -n on: starting from one of this process's own
+        // makes two renders started at once (tests, parallel tutorials) unlikely to race for one.
         // A screen as deep as the picture is large: the default of some xvfb-run versions is 8-bit.
-        argv = {xvfb->string(), "-a", "-s",
+        argv = {xvfb->string(), "-a", "-n", std::to_string(100 + ::getpid() % 20000), "-s",
                 "-screen 0 " + std::to_string(std::max(1280, options.width)) + "x" +
                     std::to_string(std::max(1024, options.height)) + "x24"};
     }
@@ -132,10 +135,15 @@ RenderOutcome runRenderer(const std::vector<std::string>& args, const fs::path& 
         if (done == pid) break;
         if (done < 0 && errno != EINTR) return {false, std::string("waiting for ") + name + " failed: " + std::strerror(errno)};
         if (std::chrono::steady_clock::now() > deadline) {
+            // TERM first, so that xvfb-run removes its X server's lock and auth files; KILL after 2 s.
+            ::kill(-pid, SIGTERM);
+            const auto grace = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+            while (::waitpid(pid, &status, WNOHANG) == 0 && std::chrono::steady_clock::now() < grace)
+                std::this_thread::sleep_for(std::chrono::milliseconds(20));
             ::kill(-pid, SIGKILL);
-            while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-            }
-            return {false, name + " did not finish within " + std::to_string(int(options.timeoutSeconds)) +
+            while (::waitpid(pid, &status, WNOHANG) == 0)
+                std::this_thread::sleep_for(std::chrono::milliseconds(20));
+            return {false, name + " did not finish within " + formatNumber(options.timeoutSeconds, 3) +
                                " s and was stopped; see " + log.string()};
         }
         std::this_thread::sleep_for(std::chrono::milliseconds(20));

@@ -124,6 +124,8 @@ Json poreNetworkReport(const Packing& packing, const PackSettings& s, const Dict
 Json packingPictureReport(const PackSettings& s, const std::filesystem::path& packingCsv,
                           const std::filesystem::path& png, const PackingPicture& picture)
 {
+    std::error_code ec;
+    std::filesystem::remove(png, ec); // an earlier run's picture is not of this packing
     if (!s.pictures) return Json{{"made", false}, {"reason", "pictures false"}};
     if (!picture)
         return Json{{"made", false}, {"reason", "this program is built without the renderer; run the packSpheres application"}};

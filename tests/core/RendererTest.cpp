@@ -124,7 +124,7 @@ TEST_F(RendererTest, TimeoutStopsTheRenderer)
     const RenderOutcome r = runRenderer({}, dir_ / "v.png", options(renderer, 0.5));
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     EXPECT_FALSE(r.made);
-    EXPECT_THAT(r.reason, HasSubstr("did not finish within"));
+    EXPECT_THAT(r.reason, HasSubstr("did not finish within 0.5 s and was stopped"));
     EXPECT_LT(seconds, 10.0); // killed, not waited for
 }
 

@@ -163,8 +163,9 @@ TEST_F(PackSpheresCase, ReportSurvivesAMissingRendererAndSaysSo)
     EXPECT_FALSE(r["picture"]["made"].get<bool>());
 }
 
-TEST_F(PackSpheresCase, PicturesFalseDrawsNothing)
+TEST_F(PackSpheresCase, PicturesFalseDrawsNothingAndDropsAnEarlierPicture)
 {
+    writeTextFile(dir_ / "postProcessing/packSpheres/packing.png", "an earlier run's");
     writeDict(goodDict + "pictures false;\n");
     CaseOptions o;
     o.caseDir = dir_;
@@ -174,6 +175,7 @@ TEST_F(PackSpheresCase, PicturesFalseDrawsNothing)
         return RenderOutcome{};
     });
     EXPECT_FALSE(called);
+    EXPECT_FALSE(fs::exists(dir_ / "postProcessing/packSpheres/packing.png"));
     EXPECT_THAT(readTextFile(dir_ / "postProcessing/packSpheres/report.md"), HasSubstr("No picture of the packing: pictures false."));
 }
 

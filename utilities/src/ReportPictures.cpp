@@ -65,6 +65,8 @@ std::vector<ReportPicture> drawReportPictures(const ReportSettings& settings, co
                                               const fs::path& dir)
 {
     std::vector<ReportPicture> pictures;
+    std::error_code ec; // an earlier report's pictures need not be of these runs
+    for (const char* png : {"packing.png", "velocity.png"}) fs::remove(dir / png, ec);
     if (!settings.pictures) return pictures;
     if (const auto csv = packingToDraw(settings, rows)) {
         const fs::path png = dir / "packing.png";
