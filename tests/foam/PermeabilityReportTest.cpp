@@ -467,8 +467,8 @@ TEST(PermeabilityReportPictures, MissingRendererIsALineAndTheRestIsWritten)
     const Json j = writePermeabilityReport(s);
     const std::string md = readTextFile(s.outputDir / "report.md");
     EXPECT_NE(md.find("## Pictures"), std::string::npos) << md;
-    EXPECT_NE(md.find("No picture: The packing (constant/packing.csv)"), std::string::npos) << md;
-    EXPECT_NE(md.find("renderPictures is not an executable at"), std::string::npos) << md;
+    EXPECT_NE(md.find("No packing picture: renderPictures is not an executable at"), std::string::npos) << md;
+    EXPECT_NE(md.find("No velocity picture: renderPictures is not an executable at"), std::string::npos) << md;
     EXPECT_NE(md.find("| lbm-16 | lbm TRT |"), std::string::npos) << md; // the table is there
     ASSERT_EQ(j["pictures"].size(), 2u);
     for (const Json& p : j["pictures"]) EXPECT_TRUE(p.contains("reason")) << p.dump();
@@ -482,7 +482,7 @@ TEST(PermeabilityReportPictures, AnLbmRunWithoutFieldsSaysSoAndPicturesFalseDraw
     ReportSettings s = pictureReport(t);
     s.renderer.program = (t.path() / "nowhere" / "renderPictures").string();
     writePermeabilityReport(s);
-    EXPECT_NE(readTextFile(s.outputDir / "report.md").find("no LBM run wrote its fields (lbmDict writeFields true"),
+    EXPECT_NE(readTextFile(s.outputDir / "report.md").find("No velocity picture: no LBM run wrote its fields (lbmDict writeFields true"),
               std::string::npos);
     s.pictures = false;
     const Json j = writePermeabilityReport(s);

@@ -335,8 +335,8 @@ Json writePermeabilityReport(const ReportSettings& settings)
     j["plots"] = plots;
     Json drawn = Json::array();
     for (const ReportPicture& p : pictures)
-        drawn.push_back(p.file.empty() ? Json{{"caption", p.caption}, {"reason", p.reason}}
-                                       : Json{{"caption", p.caption}, {"file", p.file}});
+        drawn.push_back(p.file.empty() ? Json{{"name", p.name}, {"caption", p.caption}, {"reason", p.reason}}
+                                       : Json{{"name", p.name}, {"caption", p.caption}, {"file", p.file}});
     j["pictures"] = drawn;
     writeJson(settings.outputDir / "report.json", j);
 

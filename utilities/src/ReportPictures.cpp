@@ -54,9 +54,10 @@ std::optional<std::pair<fs::path, int>> fieldsOf(const ReportRow& r)
 
 ReportPicture drawn(const std::string& caption, const fs::path& png, const RenderOutcome& outcome)
 {
-    if (outcome) return {caption, png.filename().string(), {}};
+    const std::string name = png.stem().string();
+    if (outcome) return {name, caption, png.filename().string(), {}};
     warning("permeabilityReport: no " + png.filename().string() + ": " + outcome.reason);
-    return {caption, {}, outcome.reason};
+    return {name, caption, {}, outcome.reason};
 }
 
 } // namespace
@@ -96,7 +97,7 @@ std::vector<ReportPicture> drawReportPictures(const ReportSettings& settings, co
                                      std::string(1, char('x' + fields->second)) + ")",
                                  png, renderVelocityPicture(fields->first, fields->second, png, settings.renderer)));
     } else if (anyLbm) {
-        pictures.push_back({"Velocity", {}, "no LBM run wrote its fields (lbmDict writeFields true writes fields.vti)"});
+        pictures.push_back({"velocity", "Velocity magnitude", {}, "no LBM run wrote its fields (lbmDict writeFields true writes fields.vti)"});
     }
     return pictures;
 }

@@ -112,7 +112,7 @@ std::string formatReportMarkdown(const ReportSettings& settings, const std::vect
         for (const ReportPicture& p : pictures) {
             if (!p.file.empty())
                 md << "![" << fs::path(p.file).stem().string() << "](" << p.file << ")\n\n" << p.caption << ".\n\n";
-            else md << "No picture: " << p.caption << ": " << p.reason << ".\n\n";
+            else md << "No " << p.name << " picture: " << p.reason << ".\n\n";
         }
     }
 

@@ -162,6 +162,7 @@ std::vector<SeriesFinest> solverAgreement(const std::vector<ReportRow>& rows);
 
 /// A picture of the report: drawn (`file`, relative to the report) or not (`reason`, one line).
 struct ReportPicture {
+    std::string name;   ///< "packing", "velocity"
     std::string caption;
     std::string file;   ///< empty when not drawn
     std::string reason; ///< why not, with what is missing and how to install it
