@@ -27,7 +27,7 @@ find_package(CLI11 REQUIRED)
 find_package(TIFF 4.5 REQUIRED) # TIFFOpenExt: per-file error handlers
 # VTK: the iso-surface of a voxel image (poreMesh) and the pictures (off-screen rendering).
 find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel CommonColor FiltersCore FiltersGeneral
-  FiltersGeometry FiltersSources ImagingCore IOImage IOXML RenderingCore RenderingOpenGL2 RenderingFreeType
+  FiltersGeometry FiltersSources ImagingCore ImagingGeneral IOImage IOXML RenderingCore RenderingOpenGL2 RenderingFreeType
   RenderingAnnotation InteractionStyle)
 
 add_library(packfoam_warnings INTERFACE)

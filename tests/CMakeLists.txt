@@ -37,3 +37,4 @@ packfoam_add_tests(pores/validation LIBS packfoam::pores LABEL validation)
 packfoam_add_tests(lbm LIBS packfoam::lbm)
 packfoam_add_tests(lbm/validation LIBS packfoam::lbm LABEL validation)
 packfoam_add_tests(foam LIBS packfoam::foam)
+target_link_libraries(ImageSurfaceTest PRIVATE packfoam::pores) # checks the iso-surfaces as poreMesh checks an STL

@@ -2,11 +2,18 @@
 # snappyHexMeshDict, the case from foamCase/; a packing or a closed STL surface) and
 # foamPermeability (k from simpleFoam output).
 file(GLOB foam_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+list(REMOVE_ITEM foam_sources ${CMAKE_CURRENT_SOURCE_DIR}/src/ImageSurface.cpp)
+# The iso-surface of a voxel image (poreMeshDict image) is VTK's: its one translation unit is a
+# library of its own, so that VTK's headers and include paths stay out of the other sources.
+add_library(packfoam_image_surface STATIC src/ImageSurface.cpp)
+target_include_directories(packfoam_image_surface PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(packfoam_image_surface PUBLIC packfoam::core
+  PRIVATE VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore VTK::ImagingGeneral packfoam_warnings)
 add_library(packfoam_foam ${foam_sources})
 add_library(packfoam::foam ALIAS packfoam_foam)
 target_include_directories(packfoam_foam PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # pores (private) reads, checks and voxelises a closed STL given as poreMeshDict's surface.
-target_link_libraries(packfoam_foam PUBLIC packfoam::core PRIVATE packfoam::pores packfoam_warnings)
+target_link_libraries(packfoam_foam PUBLIC packfoam::core PRIVATE packfoam::pores packfoam_image_surface packfoam_warnings)
 # The template case is found beside the sources unless PACKFOAM_FOAM_TEMPLATE points elsewhere.
 target_compile_definitions(packfoam_foam PRIVATE
   PACKFOAM_FOAM_TEMPLATE_DIR="${PROJECT_SOURCE_DIR}/foamCase")

@@ -8,6 +8,7 @@
 #include "packfoam/core/Json.hpp"
 #include "packfoam/core/Log.hpp"
 #include "packfoam/core/Packing.hpp"
+#include "packfoam/core/VoxelImage.hpp"
 #include "packfoam/pores/NetworkFlow.hpp"
 #include "packfoam/pores/NetworkMemory.hpp"
 #include "packfoam/pores/PoreNetwork.hpp"
@@ -20,8 +21,22 @@ namespace packfoam::pores {
 PoreNetworkSettings readPoreNetworkSettings(const Dictionary& d)
 {
     PoreNetworkSettings s;
+    // The network is built from the spheres' centres and radii (a regular triangulation): there
+    // is none for a voxel image or an STL, so their keys are refused with the tools that take them.
+    const std::string imageTools = "lbmPermeability (lbmDict image) or poreMesh and foamPermeability (poreMeshDict image)";
+    if (d.found("image"))
+        d.fail("image", "is not read by poreNetwork: its network is built from a packing's spheres (centres and radii) "
+                        "and has no method for a voxel image; use " + imageTools + ", or give the packing CSV.");
+    if (d.found("surface"))
+        d.fail("surface", "is not read by poreNetwork: its network is built from a packing's spheres; for a closed STL "
+                          "use lbmPermeability or poreMesh (their key surface), or give the packing CSV.");
     // packing: word or "string"; the packing CSV relative to the case; default constant/packing.csv.
-    if (auto p = d.findWord("packing")) s.packing = *p;
+    if (auto p = d.findWord("packing")) {
+        s.packing = *p;
+        if (voxelImageFormat(s.packing) != VoxelImageFormat::Raw)
+            d.fail("packing", "\"" + *p + "\" is a voxel image, not a packing CSV: poreNetwork needs the spheres; for an "
+                              "image use " + imageTools + ".");
+    }
     // flowDirection: x | y | z; the axis of the mean flow; default z (the paper).
     s.flowAxis = readEnum(d, "flowDirection", axisNames, 2);
     // contactTolerance: number in [0, 0.1]; spheres touch when their gap is below this times

@@ -1,4 +1,5 @@
-// Tests of pores/src/PoreNetworkCase.cpp: the poreNetwork case files and dictionary errors.
+// Tests of pores/src/PoreNetworkCase.cpp: the poreNetwork case files and dictionary errors (an
+// image or a surface refused with the tools that take them).
 #include "packfoam/core/AtomicFile.hpp"
 #include "packfoam/core/Error.hpp"
 #include "packfoam/core/Json.hpp"
@@ -85,4 +86,24 @@ TEST(PoreNetworkCase, BadFlowDirectionNamesTheLine)
         EXPECT_THAT(e.what(), ::testing::HasSubstr("poreNetworkDict:2"));
         EXPECT_THAT(e.what(), ::testing::HasSubstr("flowDirection"));
     }
+}
+
+TEST(PoreNetworkCase, RefusesAVoxelImageAndNamesTheToolsThatTakeOne)
+{
+    const auto errorOf = [](const std::string& text) {
+        try {
+            readPoreNetworkSettings(Dictionary::parse(text, "poreNetworkDict"));
+        } catch (const InputError& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    for (const char* text : {"image \"constant/sample.mhd\";", "packing \"constant/voxels.tif\";"}) {
+        const std::string e = errorOf(text);
+        EXPECT_THAT(e, ::testing::HasSubstr("poreNetworkDict:1")) << text;
+        EXPECT_THAT(e, ::testing::HasSubstr("lbmPermeability")) << text;
+        EXPECT_THAT(e, ::testing::HasSubstr("poreMesh")) << text;
+    }
+    EXPECT_THAT(errorOf("surface \"constant/triSurface/solid.stl\";"), ::testing::HasSubstr("lbmPermeability or poreMesh"));
+    EXPECT_EQ(errorOf("packing \"constant/packing.csv\";"), "no error");
 }

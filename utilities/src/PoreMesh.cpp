@@ -1,6 +1,6 @@
-// poreMesh: the application. Reads system/poreMeshDict and the solid (constant/packing.csv or a
-// closed STL), writes the case (PoreMeshCase.cpp), meshes it with -run (PoreMeshRun.cpp) and
-// exports it with -export (MeshExport.cpp).
+// poreMesh: the application. Reads system/poreMeshDict and the solid (constant/packing.csv, a
+// closed STL or a voxel image's iso-surface), writes the case (PoreMeshCase.cpp), meshes it with
+// -run (PoreMeshRun.cpp) and exports it with -export (MeshExport.cpp).
 #include "packfoam/foam/PoreMesh.hpp"
 
 #include "packfoam/core/Error.hpp"
@@ -39,12 +39,15 @@ void poreMesh(const PoreMeshOptions& options)
     const Dictionary dict = Dictionary::readFile(options.caseOptions.dictPath("poreMeshDict"));
     const PoreMeshSettings settings = readPoreMeshSettings(dict);
     const fs::path templateDir = options.templateDir.empty() ? defaultTemplateDir() : options.templateDir;
-    const Json c = settings.surface
-                       ? writePoreMeshCase(caseDir, readSurfaceSolid(caseDir, settings), settings, templateDir, options.parallel)
-                       : writePoreMeshCase(caseDir, readPackingCsv(caseDir / "constant" / "packing.csv"), settings,
-                                           templateDir, options.parallel);
-    const std::string solid = settings.surface ? "surface " + c["surface"].get<std::string>()
-                                               : std::to_string(c["spheres"].get<std::size_t>()) + " spheres";
+    const Json c = settings.image     ? writePoreMeshCase(caseDir, readImageSolid(caseDir, settings), settings, templateDir,
+                                                          options.parallel)
+                   : settings.surface ? writePoreMeshCase(caseDir, readSurfaceSolid(caseDir, settings), settings, templateDir,
+                                                          options.parallel)
+                                      : writePoreMeshCase(caseDir, readPackingCsv(caseDir / "constant" / "packing.csv"), settings,
+                                                          templateDir, options.parallel);
+    const std::string solid = settings.image   ? "iso-surface of the image " + c["image"].get<std::string>()
+                              : settings.surface ? "surface " + c["surface"].get<std::string>()
+                                                 : std::to_string(c["spheres"].get<std::size_t>()) + " spheres";
     info("poreMesh: wrote " + (caseDir / "system").string() +
          "/{poreMeshParameters,driveSettings} (included by the template's blockMeshDict, snappyHexMeshDict and "
          "controlDict) and constant/triSurface/pores.stl (" + solid + ", " +

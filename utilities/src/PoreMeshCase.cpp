@@ -270,9 +270,10 @@ Json writePoreMeshCase(const fs::path& caseDir, const SurfaceSolid& solid, const
                        const fs::path& templateDir, int ranks)
 {
     requireTemplate(templateDir, ranks);
-    // The surface voxelised on the analysis grid: locationInMesh, the porosity, the stopping scale.
-    const int resolution = analysisResolution(s, 0);
-    const VoxelGrid voxels = pores::voxeliseSurface(solid.mesh, solid.box, resolution, solid.source);
+    // The surface voxelised on the analysis grid (an image's own voxels): locationInMesh, the
+    // porosity, the stopping scale.
+    const VoxelGrid voxels = solid.voxels ? *solid.voxels
+                                          : pores::voxeliseSurface(solid.mesh, solid.box, analysisResolution(s, 0), solid.source);
     CaseGeometry g = caseGeometry(solid, voxels, s);
     const double inv = 1.0 / g.lengthScale;
     const double memoryEstimate = checkPoreMeshMemory(g, surfaceArea(solid.mesh) * inv * inv, s).total();
@@ -290,6 +291,16 @@ Json writePoreMeshCase(const fs::path& caseDir, const SurfaceSolid& solid, const
     extra["packingPorosity"] = pores.porosity; // the surface's own box, from its voxels
     extra["memoryEstimate"] = memoryEstimate;
     extra["surface"] = solid.source;
+    if (solid.voxels) {
+        extra["image"] = solid.source;
+        extra["imageVoxels"] = {voxels.cells[0], voxels.cells[1], voxels.cells[2]};
+        extra["voxelSize"] = voxels.spacing;
+        extra["imageSmoothing"] = s.imageSmoothing;
+        // The iso-surface's solid (inside the box and its caps outside) against the voxels', for
+        // a surface that crosses no box face the measure of how well it keeps the solid volume.
+        extra["surfaceSolidVolume"] = signedVolume(solid.mesh);
+        extra["voxelSolidVolume"] = (1 - voxels.porosity()) * solid.box.volume();
+    }
     extra["bounds"] = {{solid.lower.x, solid.lower.y, solid.lower.z},
                        {solid.lower.x + solid.box.length.x, solid.lower.y + solid.box.length.y,
                         solid.lower.z + solid.box.length.z}};

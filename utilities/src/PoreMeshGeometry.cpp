@@ -1,13 +1,14 @@
 // The geometry of a poreMesh case: the effective packing, the mesh box and background cells
 // in mesh units (lengths over the longest box edge), the drive and its checks against the
 // solid's periodicity, the Kozeny-Carman stopping scale, the icosphere level, and a closed STL
-// read as the solid.
+// or a voxel image's iso-surface read as the solid.
 #include "CaseFiles.hpp"
 
 #include "packfoam/core/Error.hpp"
 #include "packfoam/core/Log.hpp"
 #include "packfoam/core/PoreSpaceMeasures.hpp"
 #include "packfoam/core/StlReader.hpp"
+#include "packfoam/foam/ImageSurface.hpp"
 #include "packfoam/pores/SurfaceVoxeliser.hpp"
 
 #include <algorithm>
@@ -131,6 +132,46 @@ CaseGeometry caseGeometry(const SurfaceSolid& solid, const VoxelGrid& voxels, co
     return boxGeometry(solid.box, solidVolume, d, s);
 }
 
+namespace {
+
+/// A surface solid's box: periodic along the axes that sides cyclic and drive bodyForce join.
+void setPeriodicity(Box& box, const PoreMeshSettings& s)
+{
+    const auto sides = sideAxes(s.flowAxis);
+    box.periodic[static_cast<std::size_t>(sides[0])] = box.periodic[static_cast<std::size_t>(sides[1])] =
+        s.sides == Sides::cyclic;
+    box.periodic[static_cast<std::size_t>(s.flowAxis)] = s.drive == Drive::bodyForce;
+}
+
+} // namespace
+
+SurfaceSolid readImageSolid(const fs::path& caseDir, const PoreMeshSettings& s)
+{
+    if (!s.image) throw InputError(s.source + ": no image given; add image \"constant/sample.mhd\";");
+    const fs::path file = s.image->is_absolute() ? *s.image : caseDir / *s.image;
+    SurfaceSolid solid;
+    solid.source = file.string();
+    VoxelGrid grid;
+    try {
+        grid = readVoxelImage(file, s.imageOptions);
+    } catch (const InputError& e) {
+        // Said at the entry that named the file, where the label keys beside it are the fix.
+        s.fail("image", e.what());
+    }
+    const std::size_t solidVoxels = grid.cellCount() - static_cast<std::size_t>(std::llround(grid.porosity() * grid.cellCount()));
+    if (solidVoxels == 0 || solidVoxels == grid.cellCount())
+        s.fail("image", "\"" + solid.source + "\" is all " + (solidVoxels == 0 ? "fluid" : "solid") + " under " +
+                            s.imageOptions.labels.describe() + ": there is " +
+                            (solidVoxels == 0 ? "no solid to mesh around" : "no pore space to mesh") +
+                            "; check the labels (an inverted image needs solidValues (0); fluidValues (1);).");
+    for (int a = 0; a < 3; ++a) solid.box.length[a] = grid.cells[a] * grid.spacing;
+    setPeriodicity(solid.box, s);
+    solid.mesh = imageSurface(grid, solid.box.periodic, s.imageSmoothing);
+    pores::checkClosedSurface(solid.mesh, solid.source + " (its iso-surface)");
+    solid.voxels = std::move(grid);
+    return solid;
+}
+
 SurfaceSolid readSurfaceSolid(const fs::path& caseDir, const PoreMeshSettings& s)
 {
     if (!s.surface) throw InputError(s.source + ": no surface given; add surface \"constant/triSurface/solid.stl\";");
@@ -143,10 +184,7 @@ SurfaceSolid readSurfaceSolid(const fs::path& caseDir, const PoreMeshSettings& s
     solid.lower = s.boundsLower;
     for (Vec3& v : solid.mesh.vertices) v -= s.boundsLower;
     solid.box.length = s.boundsUpper - s.boundsLower;
-    const auto sides = sideAxes(s.flowAxis);
-    solid.box.periodic[static_cast<std::size_t>(sides[0])] = solid.box.periodic[static_cast<std::size_t>(sides[1])] =
-        s.sides == Sides::cyclic;
-    solid.box.periodic[static_cast<std::size_t>(s.flowAxis)] = s.drive == Drive::bodyForce;
+    setPeriodicity(solid.box, s);
     return solid;
 }
 

@@ -1,5 +1,6 @@
 // Reading and checking system/poreMeshDict (keys documented in PoreMesh.hpp): a packing case,
-// or a closed STL surface with its bounds.
+// a closed STL surface with its bounds, or a voxel image with its labels (core's reader of the
+// image keys, shared with lbmDict).
 #include "packfoam/core/Error.hpp"
 #include "packfoam/core/Log.hpp"
 #include "packfoam/foam/PoreMesh.hpp"
@@ -10,7 +11,9 @@ namespace {
 
 const std::initializer_list<std::string_view> poreMeshKeys = {
     "flowDirection", "sides", "drive", "background", "surfaceLevel", "layers", "layerThickness", "contacts", "buffer",
-    "sphereRefinement", "flowRateTolerance", "flowRateWindow", "maxIterations", "surface", "bounds"};
+    "sphereRefinement", "flowRateTolerance", "flowRateWindow", "maxIterations", "surface", "bounds", "image",
+    "imageSmoothing", "dims", "voxelSize", "dataType", "byteOrder", "headerBytes", "solidValues", "fluidValues",
+    "solidAbove", "solidBelow"};
 
 std::string formatLevel(const std::vector<double>& level)
 {
@@ -73,9 +76,31 @@ void readSurface(const Dictionary& dict, PoreMeshSettings& s)
             dict.fail("contacts", "scales sphere radii and has no meaning for a surface; remove it or use contacts raw.");
         if (dict.found("sphereRefinement"))
             warning(dict.where("sphereRefinement") + ": sphereRefinement is ignored: the surface is meshed as given.");
-    } else if (dict.found("bounds")) {
+    } else if (dict.found("bounds") && !dict.found("image")) {
         warning(dict.where("bounds") + ": bounds is ignored: it sets the box of a surface case only.");
     }
+}
+
+/// image and its keys: a voxel image as the solid, and what an image case refuses or ignores.
+void readImage(const Dictionary& dict, PoreMeshSettings& s)
+{
+    const auto image = dict.findWord("image");
+    if (!image) {
+        if (dict.found("imageSmoothing"))
+            warning(dict.where("imageSmoothing") + ": imageSmoothing is ignored: it applies to an image case only.");
+        return;
+    }
+    if (s.surface)
+        dict.fail("image", "and surface are both given; keep one solid: the voxel image or the closed STL surface.");
+    s.image = *image;
+    s.imageOptions = readVoxelImageOptions(dict, *s.image);
+    s.imageSmoothing = dict.getScalarOr("imageSmoothing", 0.5, Range::closed(0, 2));
+    if (s.contacts != Contacts::raw)
+        dict.fail("contacts", "scales sphere radii and has no meaning for an image; remove it or use contacts raw.");
+    if (dict.found("sphereRefinement"))
+        warning(dict.where("sphereRefinement") + ": sphereRefinement is ignored: the image's iso-surface is meshed as it is.");
+    if (dict.found("bounds"))
+        warning(dict.where("bounds") + ": bounds is ignored: the image sets the box (its voxels times voxelSize).");
 }
 
 } // namespace
@@ -112,6 +137,7 @@ PoreMeshSettings readPoreMeshSettings(const Dictionary& dict)
     s.flowRateWindow = static_cast<int>(dict.getIntOr("flowRateWindow", 100, Range::closed(10, 10000)));
     s.maxIterations = static_cast<int>(dict.getIntOr("maxIterations", 20000, Range::closed(100, 1e6)));
     readSurface(dict, s);
+    readImage(dict, s);
     dict.warnUnused(poreMeshKeys);
     return s;
 }

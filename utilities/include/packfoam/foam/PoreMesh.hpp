@@ -11,6 +11,7 @@
 #include "packfoam/core/Json.hpp"
 #include "packfoam/core/Packing.hpp"
 #include "packfoam/core/StlWriter.hpp"
+#include "packfoam/core/VoxelImage.hpp"
 #include "packfoam/core/Voxeliser.hpp"
 
 #include <array>
@@ -69,6 +70,19 @@ inline constexpr EnumNames<Contacts, 3> contactsNames{
 ///   bounds         ((x0 y0 z0) (x1 y1 z1))   [m] the box of a surface case; its periodic
 ///                                            axes are those that sides cyclic / drive bodyForce
 ///                                            join (drive defaults to pressure there)
+///   image          path                      a segmented voxel image as the solid instead of
+///                                            the packing (.mhd/.mha, .tif, .vti or raw bytes),
+///                                            relative to the case; its box is the image's,
+///                                            periodic as for a surface; no default. Its keys
+///                                            (dims, voxelSize, dataType, byteOrder,
+///                                            headerBytes, solidValues, fluidValues, solidAbove,
+///                                            solidBelow) are lbmDict's, read by core's
+///                                            readVoxelImageOptions (core/src/VoxelImage.cpp)
+///   imageSmoothing number in [0, 2]          [voxels] standard deviation of the Gaussian on
+///                                            the solid indicator before its 0.5 iso-surface is
+///                                            taken (0: the staircase surface); default 0.5:
+///                                            it keeps a sphere's volume to 0.3 % at 18 voxels
+///                                            in radius (1 shrinks it by 1 %, docs/validation.md)
 struct PoreMeshSettings {
     int flowAxis = 2;
     Sides sides = Sides::wall;
@@ -86,6 +100,9 @@ struct PoreMeshSettings {
     int maxIterations = 20000;
     std::optional<std::filesystem::path> surface; ///< closed STL instead of the packing
     Vec3 boundsLower, boundsUpper;  ///< [m], with surface
+    std::optional<std::filesystem::path> image; ///< voxel image instead of the packing
+    VoxelImageOptions imageOptions;             ///< its labels, raw layout and voxel size
+    double imageSmoothing = 0.5;                ///< [voxels] Gaussian standard deviation
     std::string source = "poreMeshDict"; ///< file name for messages
     /// "file:line" of every key as read (the dictionary's own place for a key not given), so
     /// that the checks made after reading (against the packing) name the entry as the
@@ -184,17 +201,27 @@ struct CaseGeometry {
 /// Computes the mesh box, cell counts, drive and the stopping scale for a packing.
 CaseGeometry caseGeometry(const Packing& packing, const PoreMeshSettings& settings);
 
-/// A closed STL surface as the solid (poreMeshDict keys surface and bounds).
+/// A closed STL surface as the solid (poreMeshDict keys surface and bounds), or the
+/// iso-surface of a voxel image (key image).
 struct SurfaceSolid {
     TriangleMesh mesh;   ///< shifted so that the box starts at the origin [m]
     Box box;             ///< the bounds' edges; periodic where sides cyclic / drive bodyForce join
     Vec3 lower;          ///< the bounds' lower corner [m]
     std::string source;  ///< the STL file, for messages
+    /// The image's own voxels when the surface is an image's: the pore-space analysis and the
+    /// voxel porosity use them instead of a voxelisation of the surface.
+    std::optional<VoxelGrid> voxels;
 };
 
 /// Reads settings.surface (relative to caseDir) and checks that it is closed, consistently wound
 /// and free of self-intersections (pores::checkClosedSurface); InputError naming the file.
 SurfaceSolid readSurfaceSolid(const std::filesystem::path& caseDir, const PoreMeshSettings& settings);
+
+/// Reads settings.image (relative to caseDir) with its labels and takes its solid's iso-surface
+/// (imageSurface, settings.imageSmoothing), checked closed as an STL solid is; the box is the
+/// image's, periodic as for a surface. InputError naming the file for a wrong size or a value
+/// that is neither label, or an image without solid or without fluid.
+SurfaceSolid readImageSolid(const std::filesystem::path& caseDir, const PoreMeshSettings& settings);
 
 /// The case geometry of a surface: as for a packing, with the solid volume from `voxels` (the
 /// surface voxelised over the box) and d = 6 V_s / S for the Kozeny-Carman stopping scale.
