@@ -9,13 +9,10 @@
 
 #include <vtkCellArray.h>
 #include <vtkFlyingEdges3D.h>
-#include <vtkFloatArray.h>
 #include <vtkIdList.h>
 #include <vtkImageData.h>
 #include <vtkImageGaussianSmooth.h>
 #include <vtkNew.h>
-#include <vtkPointData.h>
-#include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
 
@@ -29,6 +26,11 @@ namespace packfoam::foam {
 namespace {
 
 constexpr float isoValue = 0.5F;
+
+/// Layers added on each side: the Gaussian's kernel reaches 3 standard deviations, so that many
+/// repeated layers and one more keep the fluid layer outside from reaching the box; the last
+/// layer is that fluid.
+int paddingLayers(double smoothing) { return 2 + static_cast<int>(std::ceil(3 * std::max(0.0, smoothing))); }
 
 /// The voxel of `grid` that padded index `i` (along an axis of n voxels, `pad` added on each
 /// side) repeats: through the opposite face when periodic, the face layer otherwise.
@@ -85,6 +87,16 @@ void closeAndNudge(vtkImageData& image)
 
 } // namespace
 
+std::size_t imageSurfaceBytes(const VoxelGrid& grid, double smoothing)
+{
+    const int pad = paddingLayers(smoothing);
+    double padded = 1;
+    for (int a = 0; a < 3; ++a) padded *= grid.cells[a] + 2 * pad;
+    // The float indicator and the Gaussian's float output; flying edges' own edge tables and the
+    // surface scale with the surface, which is smaller.
+    return static_cast<std::size_t>(padded * (smoothing > 0 ? 8 : 4));
+}
+
 TriangleMesh imageSurface(const VoxelGrid& grid, std::array<bool, 3> periodic, double smoothing)
 {
     if (!(smoothing >= 0 && smoothing <= 2))
@@ -92,10 +104,7 @@ TriangleMesh imageSurface(const VoxelGrid& grid, std::array<bool, 3> periodic, d
                          " voxels is not allowed; give a standard deviation in [0, 2] (0: none).");
     if (grid.cellCount() == 0 || grid.solid.size() != grid.cellCount() || !(grid.spacing > 0))
         throw InputError("imageSurface: the image has no voxels or no voxel size.");
-    // The Gaussian's kernel reaches 3 standard deviations: that many repeated layers keep the
-    // fluid layer outside from reaching the box, one more is the fluid layer itself.
-    const int pad = 2 + static_cast<int>(std::ceil(3 * smoothing));
-    vtkSmartPointer<vtkImageData> indicator = paddedIndicator(grid, periodic, pad);
+    vtkSmartPointer<vtkImageData> indicator = paddedIndicator(grid, periodic, paddingLayers(smoothing));
     vtkSmartPointer<vtkImageData> field = indicator;
     if (smoothing > 0) {
         vtkNew<vtkImageGaussianSmooth> gauss;
@@ -104,8 +113,7 @@ TriangleMesh imageSurface(const VoxelGrid& grid, std::array<bool, 3> periodic, d
         gauss->SetStandardDeviations(smoothing, smoothing, smoothing); // in voxels
         gauss->SetRadiusFactors(3, 3, 3);
         gauss->Update();
-        field = vtkSmartPointer<vtkImageData>::New();
-        field->DeepCopy(gauss->GetOutput());
+        field = gauss->GetOutput(); // kept alive by the smart pointer after the filter goes
     }
     closeAndNudge(*field);
 

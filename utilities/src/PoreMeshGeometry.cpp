@@ -6,6 +6,7 @@
 
 #include "packfoam/core/Error.hpp"
 #include "packfoam/core/Log.hpp"
+#include "packfoam/core/Memory.hpp"
 #include "packfoam/core/PoreSpaceMeasures.hpp"
 #include "packfoam/core/StlReader.hpp"
 #include "packfoam/foam/ImageSurface.hpp"
@@ -158,7 +159,7 @@ SurfaceSolid readImageSolid(const fs::path& caseDir, const PoreMeshSettings& s)
         // Said at the entry that named the file, where the label keys beside it are the fix.
         s.fail("image", e.what());
     }
-    const std::size_t solidVoxels = grid.cellCount() - static_cast<std::size_t>(std::llround(grid.porosity() * grid.cellCount()));
+    const auto solidVoxels = static_cast<std::size_t>(std::count(grid.solid.begin(), grid.solid.end(), std::uint8_t{1}));
     if (solidVoxels == 0 || solidVoxels == grid.cellCount())
         s.fail("image", "\"" + solid.source + "\" is all " + (solidVoxels == 0 ? "fluid" : "solid") + " under " +
                             s.imageOptions.labels.describe() + ": there is " +
@@ -166,6 +167,11 @@ SurfaceSolid readImageSolid(const fs::path& caseDir, const PoreMeshSettings& s)
                             "; check the labels (an inverted image needs solidValues (0); fluidValues (1);).");
     for (int a = 0; a < 3; ++a) solid.box.length[a] = grid.cells[a] * grid.spacing;
     setPeriodicity(solid.box, s);
+    MemoryEstimate memory;
+    memory.add("image", static_cast<double>(grid.cellCount()));
+    memory.add("padded indicator for the iso-surface", static_cast<double>(imageSurfaceBytes(grid, s.imageSmoothing)));
+    checkMemory(memory, s.where("image"), "poreMesh",
+                "crop the image to a representative volume or coarsen it (half the voxels per edge need 1/8 of the memory)");
     solid.mesh = imageSurface(grid, solid.box.periodic, s.imageSmoothing);
     pores::checkClosedSurface(solid.mesh, solid.source + " (its iso-surface)");
     solid.voxels = std::move(grid);

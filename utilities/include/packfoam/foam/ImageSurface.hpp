@@ -7,6 +7,7 @@
 #include "packfoam/core/Voxeliser.hpp"
 
 #include <array>
+#include <cstddef>
 
 namespace packfoam::foam {
 
@@ -19,5 +20,9 @@ namespace packfoam::foam {
 /// meets each box face at right angles; its caps lie outside the box, where the mesh never goes.
 /// InputError for a smoothing outside [0, 2] or an empty grid.
 TriangleMesh imageSurface(const VoxelGrid& grid, std::array<bool, 3> periodic, double smoothing);
+
+/// The bytes imageSurface allocates for its padded fields (float indicator and, with smoothing,
+/// the Gaussian's output), for the memory check before it runs.
+std::size_t imageSurfaceBytes(const VoxelGrid& grid, double smoothing);
 
 } // namespace packfoam::foam
