@@ -58,7 +58,7 @@ TEST_P(SphereImageSurface, IsClosedOutwardAndEnclosesTheSphereVolume)
 
 INSTANTIATE_TEST_SUITE_P(Smoothing, SphereImageSurface, ::testing::Values(0.0, 0.5, 1.0));
 
-TEST(ImageSurface, SolidCutByPeriodicFacesIsClosedOutsideTheBoxAndPeriodic)
+TEST(ImageSurface, SolidCutByPeriodicFacesIsClosedOutsideTheBoxAndKeepsTheVoxels)
 {
     // The sphere at the corner: eighths in each corner of the periodic box.
     const double c = 0.216;
