@@ -39,3 +39,4 @@ packfoam_add_tests(lbm LIBS packfoam::lbm)
 packfoam_add_tests(lbm/validation LIBS packfoam::lbm LABEL validation)
 packfoam_add_tests(foam LIBS packfoam::foam)
 packfoam_add_tests(studies LIBS packfoam::study)
+target_link_libraries(ImageSurfaceTest PRIVATE packfoam::pores) # checks the iso-surfaces as poreMesh checks an STL
