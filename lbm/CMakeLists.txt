@@ -10,6 +10,16 @@ target_include_directories(packfoam_lbm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inclu
 target_link_libraries(packfoam_lbm
   PUBLIC packfoam::core OpenMP::OpenMP_CXX
   PRIVATE Eigen3::Eigen packfoam_warnings packfoam_native)
+# MPI (OpenMPI, etc/packages) for lbmPermeability -parallel; only src/Parallel.cpp includes it.
+# Without it the library builds for one rank and -parallel is refused.
+option(PACKFOAM_MPI "Build lbmPermeability -parallel with MPI" ON)
+if(PACKFOAM_MPI)
+  find_package(MPI COMPONENTS CXX)
+endif()
+if(PACKFOAM_MPI AND MPI_CXX_FOUND)
+  target_link_libraries(packfoam_lbm PRIVATE MPI::MPI_CXX)
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/Parallel.cpp PROPERTIES COMPILE_DEFINITIONS PACKFOAM_HAVE_MPI)
+endif()
 
 add_executable(lbmPermeability apps/lbmPermeability.cpp)
 # The app links pores to voxelise an STL surface; the library stays free of CGAL.

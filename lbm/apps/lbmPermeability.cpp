@@ -3,8 +3,13 @@
 // drive; Lin et al. 2022, Section 5). The STL is voxelised by pores (CGAL, pores::voxeliseStl),
 // linked here only.
 #include "packfoam/core/AppArgs.hpp"
+#include "packfoam/core/Log.hpp"
+#include "packfoam/lbm/Parallel.hpp"
 #include "packfoam/lbm/Permeability.hpp"
 #include "packfoam/pores/SurfaceVoxeliser.hpp"
+
+#include <iostream>
+#include <optional>
 
 int main(int argc, char** argv)
 {
@@ -12,16 +17,30 @@ int main(int argc, char** argv)
                  "Reads <case>/system/lbmDict and constant/packing.csv (or a voxel image, or a closed STL surface); "
                  "writes postProcessing/lbmPermeability/{permeability.json,fields.vti}.\n"
                  "Ctrl-C stops at the next check and writes checkpoint.bin; -restart continues from it "
-                 "(exit code 130 after an interrupted run).",
+                 "(exit code 130 after an interrupted run).\n"
+                 "In parallel: mpirun -np N lbmPermeability -parallel -case DIR (each rank steps a slab of the lattice).",
                  "lbmPermeability"};
     packfoam::CaseOptions options;
     packfoam::addCaseOptions(app, options);
     bool restart = false;
     app.add_flag("--restart", restart, "continue from postProcessing/lbmPermeability/checkpoint.bin");
+    bool parallel = false;
+    app.add_flag("--parallel", parallel, "run on the ranks mpirun started (mpirun -np N lbmPermeability -parallel)");
     bool interrupted = false;
+    std::optional<packfoam::lbm::ParallelRun> ranks;
+    std::streambuf* stderrBuffer = std::cerr.rdbuf();
     const int rc = packfoam::runApp(app, argc, argv, [&] {
+        ranks.emplace(parallel);
+        if (packfoam::lbm::worldRank() != 0) {
+            // One voice: every decision (convergence, NaN, Mach, stop) is taken by all ranks
+            // together, and rank 0 says it.
+            packfoam::setQuiet(true);
+            std::cerr.rdbuf(nullptr);
+        }
         interrupted = packfoam::lbm::runLbmPermeability(options, restart, packfoam::pores::voxeliseStl) ==
                       packfoam::lbm::RunOutcome::Interrupted;
     });
+    std::cerr.rdbuf(stderrBuffer);
+    ranks.reset();
     return rc == 0 && interrupted ? 130 : rc;
 }

@@ -13,6 +13,7 @@
 #include "aa/MovePlan.hpp"
 #include "aa/Schedule.hpp"
 #include "aa/Zmm.hpp"
+#include "Communicator.hpp"
 #include "packfoam/core/Error.hpp"
 
 #include <omp.h>
@@ -34,11 +35,11 @@ public:
     using Parameters = typename Collision::template Parameters<R>;
 
     AaKernel(const SparseLattice& lattice, const typename Collision::template Parameters<double>& p, bool fuse)
-        : nodes_(lattice.nodeCount()), stride_(aa::paddedStride(nodes_, sizeof(R))), p_(Collision::template cast<R>(p)),
-          f_(19 * stride_), fuse_(fuse)
+        : nodes_(lattice.nodeCount()), stride_(aa::paddedStride(nodes_ + lattice.ghostCount(), sizeof(R))),
+          p_(Collision::template cast<R>(p)), f_(19 * stride_), fuse_(fuse && lattice.halo().empty())
     {
         R* f = f_.data();
-        const std::size_t n = nodes_, fs = stride_;
+        const std::size_t n = nodes_ + lattice.ghostCount(), fs = stride_;
         // First touch by the threads that will step these nodes.
 #pragma omp parallel for schedule(static) if (n >= parallelNodes)
         for (std::size_t node = 0; node < n; ++node) {
@@ -47,6 +48,15 @@ public:
         }
         links_.build(lattice, nodes_);
         plan_.build(lattice.aaSlots(stride_, nodes_), nodes_);
+        for (const HaloNeighbour& h : lattice.halo()) {
+            Halo out;
+            out.rank = h.rank;
+            for (const auto& [node, q] : h.border) out.border.push_back(static_cast<std::size_t>(q) * stride_ + static_cast<std::size_t>(node));
+            for (const auto& [node, q] : h.ghost) out.ghost.push_back(static_cast<std::size_t>(q) * stride_ + static_cast<std::size_t>(node));
+            out.sendBuffer.resize(std::max(out.border.size(), out.ghost.size()));
+            out.recvBuffer.resize(out.sendBuffer.size());
+            halo_.push_back(std::move(out));
+        }
     }
 
     std::vector<double> state() const override
@@ -150,7 +160,12 @@ private:
     template <bool Plain>
     void stepPair()
     {
-        if (schedule_.lag() > 0) {
+        if (!halo_.empty()) { // another rank's nodes between the half-steps
+            halfStep<false, Plain>();
+            exchange(true);
+            halfStep<true, Plain>();
+            exchange(false);
+        } else if (schedule_.lag() > 0) {
             fusedSteps<Plain>();
         } else {
             halfStep<false, Plain>();
@@ -373,6 +388,35 @@ private:
         }
     }
 
+    /// The slots a rank shares with one neighbour (HaloNeighbour, as slots of this buffer).
+    struct Halo {
+        int rank = 0;
+        std::vector<std::size_t> border, ghost;
+        std::vector<R> sendBuffer, recvBuffer;
+    };
+
+    /// The populations that cross to the neighbouring ranks, once per half-step. Before the odd
+    /// half-step (`beforeOdd`) the border nodes' even-step output goes into the neighbours' ghost
+    /// slots, which their odd step reads; after it, what their odd step wrote into the ghost slots
+    /// goes back into the border slots, which the next even step reads. Each slot is sent once.
+    void exchange(bool beforeOdd)
+    {
+        R* f = f_.data();
+        std::vector<comm::Transfer> transfers;
+        transfers.reserve(halo_.size());
+        for (Halo& h : halo_) {
+            const std::vector<std::size_t>& from = beforeOdd ? h.border : h.ghost;
+            const std::vector<std::size_t>& to = beforeOdd ? h.ghost : h.border;
+            for (std::size_t i = 0; i < from.size(); ++i) h.sendBuffer[i] = f[from[i]];
+            transfers.push_back({h.rank, h.sendBuffer.data(), from.size() * sizeof(R), h.recvBuffer.data(), to.size() * sizeof(R)});
+        }
+        comm::exchange(transfers);
+        for (Halo& h : halo_) {
+            const std::vector<std::size_t>& to = beforeOdd ? h.ghost : h.border;
+            for (std::size_t i = 0; i < to.size(); ++i) f[to[i]] = h.recvBuffer[i];
+        }
+    }
+
     std::size_t nodes_;
     std::size_t stride_;
     Parameters p_;
@@ -382,6 +426,7 @@ private:
     aa::Schedule<R> schedule_;          ///< chunks per thread, fused sweep's lag
     bool pending_ = false;              ///< links to close at the next gather (none before the first step or after setState)
     bool fuse_ = true;                  ///< take an even and an odd half-step in one sweep where the lattice allows
+    std::vector<Halo> halo_;            ///< the neighbouring ranks (none on one rank)
 };
 
 } // namespace

@@ -1,6 +1,7 @@
 // SIGINT during a run: a flag the run polls at every check.
 #include "Interrupt.hpp"
 
+#include "Communicator.hpp"
 #include "packfoam/lbm/Permeability.hpp"
 
 #include <atomic>
@@ -16,6 +17,7 @@ extern "C" void onInterrupt(int)
 {
     stopFlag.store(true);
     std::signal(SIGINT, SIG_DFL); // a second Ctrl-C ends the process at once
+    std::signal(SIGTERM, SIG_DFL);
 }
 
 } // namespace
@@ -24,9 +26,14 @@ InterruptGuard::InterruptGuard()
 {
     stopFlag.store(false);
     previous_ = std::signal(SIGINT, onInterrupt);
+    if (comm::distributed()) previousTerm_ = std::signal(SIGTERM, onInterrupt);
 }
 
-InterruptGuard::~InterruptGuard() { std::signal(SIGINT, previous_ == SIG_ERR ? SIG_DFL : previous_); }
+InterruptGuard::~InterruptGuard()
+{
+    std::signal(SIGINT, previous_ == SIG_ERR ? SIG_DFL : previous_);
+    if (previousTerm_) std::signal(SIGTERM, previousTerm_ == SIG_ERR ? SIG_DFL : previousTerm_);
+}
 
 bool stopWasRequested() { return stopFlag.load(); }
 

@@ -1,5 +1,6 @@
 // Ctrl-C during a run: the first SIGINT asks the run to stop at its next check (it then writes a
-// checkpoint), a second ends the process at once.
+// checkpoint), a second ends the process at once. In a parallel run SIGTERM does the same: mpirun
+// passes a Ctrl-C on to the ranks as SIGTERM.
 #pragma once
 
 namespace packfoam::lbm {
@@ -15,6 +16,7 @@ public:
 
 private:
     void (*previous_)(int);
+    void (*previousTerm_)(int) = nullptr;
 };
 
 /// Whether SIGINT or requestStop() asked the run to stop.

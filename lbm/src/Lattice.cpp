@@ -204,6 +204,120 @@ SparseLattice::SparseLattice(const LatticeGeometry& geometry) : geometry_(geomet
             nodeOfCell_[c] = static_cast<std::int32_t>(cellOfNode_.size());
             cellOfNode_.push_back(static_cast<std::int32_t>(c));
         }
+    owned_ = cellOfNode_.size();
+}
+
+int SlabDecomposition::owner(int layer) const
+{
+    return static_cast<int>(std::upper_bound(start.begin(), start.end(), layer) - start.begin()) - 1;
+}
+
+SlabDecomposition balancedSlabs(const LatticeGeometry& g, int axis, int ranks, int rank)
+{
+    const int layers = g.cells[axis];
+    if (ranks > layers)
+        throw InputError(std::to_string(ranks) + " ranks for a lattice of " + std::to_string(layers) + " layers along " +
+                         std::string(1, static_cast<char>('x' + axis)) + ": each rank needs at least one layer; run on at most " +
+                         std::to_string(layers) + " ranks.");
+    std::vector<double> fluid(static_cast<std::size_t>(layers) + 1, 0.0); // fluid cells below each layer
+    for (std::size_t c = 0; c < g.cellCount(); ++c)
+        if (!g.solid[c]) fluid[static_cast<std::size_t>(g.coordinates(c)[axis]) + 1] += 1;
+    for (int l = 0; l < layers; ++l) fluid[static_cast<std::size_t>(l) + 1] += fluid[static_cast<std::size_t>(l)];
+    SlabDecomposition d;
+    d.axis = axis;
+    d.rank = rank;
+    d.start.assign(static_cast<std::size_t>(ranks) + 1, layers);
+    d.start[0] = 0;
+    for (int r = 1; r < ranks; ++r) {
+        // The first layer boundary at or above r/N of the fluid, at least one layer past the last
+        // start and leaving one layer for each rank after it.
+        const double target = fluid.back() * r / ranks;
+        int l = static_cast<int>(std::lower_bound(fluid.begin(), fluid.end(), target) - fluid.begin());
+        if (l > 0 && target - fluid[static_cast<std::size_t>(l) - 1] < fluid[static_cast<std::size_t>(l)] - target) --l;
+        d.start[static_cast<std::size_t>(r)] = std::clamp(l, d.start[static_cast<std::size_t>(r) - 1] + 1, layers - (ranks - r));
+    }
+    return d;
+}
+
+SparseLattice::SparseLattice(const LatticeGeometry& geometry, const SlabDecomposition& slabs) : geometry_(geometry)
+{
+    const std::size_t n = geometry_.cellCount();
+    if (n > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
+        throw InputError("lattice of " + std::to_string(n) + " cells is larger than 2^31; lower the resolution.");
+    const int axis = slabs.axis, first = slabs.start[static_cast<std::size_t>(slabs.rank)],
+              end = slabs.start[static_cast<std::size_t>(slabs.rank) + 1];
+    const auto& g = geometry_;
+    // Ghosts: fluid cells of the layers just outside the slab (wrapped where the axis is
+    // periodic) that a D3Q19 link of an own fluid cell reaches.
+    nodeOfCell_.assign(n, -1);
+    std::vector<std::uint8_t> ghost(n, 0);
+    for (std::size_t c = 0; c < n; ++c) {
+        if (g.solid[c]) continue;
+        const auto p = g.coordinates(c);
+        if (p[axis] < first || p[axis] >= end) continue;
+        nodeOfCell_[c] = static_cast<std::int32_t>(cellOfNode_.size());
+        cellOfNode_.push_back(static_cast<std::int32_t>(c));
+        if (p[axis] != first && p[axis] != end - 1) continue;
+        for (int q = 1; q < D3Q19::q; ++q) {
+            const auto m = g.neighbour(p[0], p[1], p[2], D3Q19::c[q]);
+            if (!m || g.solid[*m]) continue;
+            const int layer = g.coordinates(*m)[axis];
+            if (layer < first || layer >= end) ghost[*m] = 1;
+        }
+    }
+    owned_ = cellOfNode_.size();
+    for (std::size_t c = 0; c < n; ++c)
+        if (ghost[c]) {
+            nodeOfCell_[c] = static_cast<std::int32_t>(cellOfNode_.size());
+            cellOfNode_.push_back(static_cast<std::int32_t>(c));
+        }
+    // Only the wall cuts of own cells are ever consulted (boundaryLink of own nodes).
+    std::erase_if(geometry_.wallCuts, [&](const WallCut& w) {
+        const int layer = geometry_.coordinates(w.cell)[axis];
+        return layer < first || layer >= end;
+    });
+    buildHalo(slabs);
+}
+
+void SparseLattice::buildHalo(const SlabDecomposition& slabs)
+{
+    const auto& g = geometry_;
+    const int axis = slabs.axis;
+    const auto ownerOf = [&](std::size_t cell) { return slabs.owner(g.coordinates(cell)[axis]); };
+    // (global cell, q, node) per neighbouring rank; a slot (x, q) crosses to rank r when the node
+    // x - c_q, which reads it in the odd half-step and writes it there, is r's and x is not.
+    std::vector<std::vector<std::array<std::int64_t, 3>>> border(static_cast<std::size_t>(slabs.ranks())),
+        ghosts(static_cast<std::size_t>(slabs.ranks()));
+    for (std::size_t node = 0; node < cellOfNode_.size(); ++node) {
+        const auto cell = static_cast<std::size_t>(cellOfNode_[node]);
+        const auto p = g.coordinates(cell);
+        const bool own = node < owned_;
+        if (own) {
+            const int layer = p[axis];
+            const int first = slabs.start[static_cast<std::size_t>(slabs.rank)];
+            if (layer != first && layer != slabs.start[static_cast<std::size_t>(slabs.rank) + 1] - 1) continue;
+        }
+        for (int q = 1; q < D3Q19::q; ++q) {
+            const auto m = g.neighbour(p[0], p[1], p[2], D3Q19::c[D3Q19::opposite(q)]); // x - c_q
+            if (!m || g.solid[*m]) continue;
+            const int r = ownerOf(*m);
+            const std::array<std::int64_t, 3> entry{static_cast<std::int64_t>(cell), q, static_cast<std::int64_t>(node)};
+            if (own && r != slabs.rank) border[static_cast<std::size_t>(r)].push_back(entry);
+            else if (!own && r == slabs.rank) ghosts[static_cast<std::size_t>(ownerOf(cell))].push_back(entry);
+        }
+    }
+    for (int r = 0; r < slabs.ranks(); ++r) {
+        auto& b = border[static_cast<std::size_t>(r)];
+        auto& h = ghosts[static_cast<std::size_t>(r)];
+        if (b.empty() && h.empty()) continue;
+        std::sort(b.begin(), b.end());
+        std::sort(h.begin(), h.end());
+        HaloNeighbour neighbour;
+        neighbour.rank = r;
+        for (const auto& e : b) neighbour.border.emplace_back(static_cast<std::int32_t>(e[2]), static_cast<int>(e[1]));
+        for (const auto& e : h) neighbour.ghost.emplace_back(static_cast<std::int32_t>(e[2]), static_cast<int>(e[1]));
+        halo_.push_back(std::move(neighbour));
+    }
 }
 
 std::vector<std::int32_t> SparseLattice::aaSlots(std::size_t stride, std::size_t slotStride) const
@@ -214,6 +328,7 @@ std::vector<std::int32_t> SparseLattice::aaSlots(std::size_t stride, std::size_t
     const auto& g = geometry_;
     std::vector<std::int32_t> slots(18 * slotStride, 0);
     const std::size_t nodes = nodeCount();
+    if (slotStride < nodes) throw InputError("aaSlots: slot stride below the node count.");
 #pragma omp parallel for schedule(static)
     for (std::size_t node = 0; node < nodes; ++node) {
         const std::size_t c = static_cast<std::size_t>(cellOfNode_[node]);

@@ -9,6 +9,7 @@
 #include "packfoam/lbm/Permeability.hpp"
 
 #include "Checkpoint.hpp"
+#include "Communicator.hpp"
 #include "Interrupt.hpp"
 #include "ResultFiles.hpp"
 #include "packfoam/core/PoreSpaceMeasures.hpp"
@@ -18,6 +19,8 @@
 #include "packfoam/core/Voxeliser.hpp"
 #include "packfoam/lbm/Preflight.hpp"
 #include "packfoam/lbm/Units.hpp"
+
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -135,7 +138,8 @@ PermeabilityResult solveGrid(const VoxelGrid& grid, const Packing* packing, cons
     r.reynolds = r.lattice.superficialVelocity / r.connectedPorosity * d / nu;
     // After the flow, whose populations are released by now: the conduction solve's few doubles
     // per fluid cell stay below them, so the run's peak memory is the LBM's (Preflight.cpp).
-    if (settings.conduction && !r.lattice.interrupted) {
+    // In a parallel run rank 0 alone solves it, on the geometry every rank holds.
+    if (settings.conduction && !r.lattice.interrupted && comm::rank() == 0) {
         ConductionSettings conduction;
         conduction.flowAxis = flow;
         r.conduction = solveConduction(geometry, conduction);
@@ -310,6 +314,54 @@ void logTensor(const PermeabilityTensor& t)
          formatNumber(t.meanDiagonal, 5) + " m^2 (" + formatNumber(milliDarcy(t.meanDiagonal), 5) + " mD)");
 }
 
+/// The parallel layout of a run (docs/lbm.md): ranks, OpenMP threads per rank and, per rank,
+/// its fluid nodes, bytes per node and peak resident memory; gathered on every rank, meaningful
+/// on rank 0 (collective: every rank calls it).
+Json ranksJson(const LatticeSolution& lattice)
+{
+    const std::vector<double> mine{static_cast<double>(lattice.rankNodes), lattice.bytesPerNode, peakResidentBytes()};
+    const std::vector<double> all = comm::gather(mine);
+    Json j;
+    j["ranks"] = comm::size();
+    j["threads"] = omp_get_max_threads();
+    Json perRank = Json::array();
+    for (std::size_t r = 0; 3 * r + 2 < all.size(); ++r)
+        perRank.push_back({{"rank", r}, {"fluidNodes", static_cast<std::uint64_t>(all[3 * r])}, {"bytesPerNode", all[3 * r + 1]},
+                           {"peakResident", all[3 * r + 2]}});
+    j["memoryPerRank"] = perRank;
+    return j;
+}
+
+/// The checkpoint of this rank: checkpoint.bin on one rank, checkpoint-rank<r>-of-<N>.bin on N.
+std::filesystem::path checkpointFile(const std::filesystem::path& out)
+{
+    if (!comm::distributed()) return out / "checkpoint.bin";
+    return out / ("checkpoint-rank" + std::to_string(comm::rank()) + "-of-" + std::to_string(comm::size()) + ".bin");
+}
+
+/// Refuses a restart whose checkpoint was written on another number of ranks, naming it: each
+/// rank's file holds the populations of its own slab, which another rank count cuts otherwise.
+void checkRestartRanks(const std::filesystem::path& out, const std::filesystem::path& mine)
+{
+    const bool missing = !std::filesystem::exists(mine);
+    if (!comm::any(missing)) return;
+    std::string found;
+    if (std::filesystem::exists(out / "checkpoint.bin")) found = "1 rank (checkpoint.bin)";
+    std::error_code ec;
+    for (const auto& entry : std::filesystem::directory_iterator(out, ec)) {
+        const std::string name = entry.path().filename().string();
+        const std::string prefix = "checkpoint-rank0-of-";
+        if (name.rfind(prefix, 0) == 0 && name.size() > prefix.size() + 4)
+            found += (found.empty() ? "" : ", ") + name.substr(prefix.size(), name.size() - prefix.size() - 4) + " ranks (" + name + ", ...)";
+    }
+    if (found.empty()) return; // readCheckpoint says that there is none
+    throw InputError(mine.string() + ": no checkpoint for " + std::to_string(comm::size()) + " rank" +
+                     (comm::size() > 1 ? "s" : "") + "; the run was stopped on " + found +
+                     ". A checkpoint holds each rank's slab of the lattice, so it continues only on the rank count that "
+                     "wrote it: restart with that many ranks (mpirun -np N lbmPermeability -parallel -restart; 1: without "
+                     "mpirun), or run without -restart.");
+}
+
 /// flowDirection all: the three runs, their fields (fields-x.vti, ...) and permeability.json;
 /// nothing is written when a run is interrupted.
 RunOutcome runTensor(const CaseOptions& options, const Dictionary& dict, LbmSettings settings, const Solid& solid)
@@ -330,6 +382,8 @@ RunOutcome runTensor(const CaseOptions& options, const Dictionary& dict, LbmSett
         if (r.lattice.interrupted) break; // the later axes did not run
     }
     if (result.interrupted()) return RunOutcome::Interrupted;
+    const Json ranks = ranksJson(result.axes[2].lattice);
+    if (comm::rank() != 0) return RunOutcome::Finished;
     if (settings.writeFields)
         for (int a = 0; a < 3; ++a)
             if (result.axes[a].percolating)
@@ -337,6 +391,7 @@ RunOutcome runTensor(const CaseOptions& options, const Dictionary& dict, LbmSett
                             settings.surface ? settings.boundsLower : Vec3{});
     Json json = permeabilityTensorJson(result, settings);
     addMemoryJson(json, solid.memory);
+    json.update(ranks);
     writeJson(out / "permeability.json", json);
     logTensor(result.tensor);
     return RunOutcome::Finished;
@@ -358,10 +413,12 @@ RunOutcome runLbmPermeability(const CaseOptions& options, bool restart, const Su
     const Packing* packing = solid.packing ? &*solid.packing : nullptr;
     checkSolvable(grid, packing, settings, &dict);
     const std::filesystem::path out = options.caseDir / "postProcessing" / "lbmPermeability";
-    const std::filesystem::path checkpoint = out / "checkpoint.bin";
+    const std::filesystem::path checkpoint = checkpointFile(out);
     const bool periodicAlongFlow = buffersContinueSample(settings, packing);
-    const std::uint64_t key = runFingerprint(grid, settings, periodicAlongFlow);
+    std::uint64_t key = runFingerprint(grid, settings, periodicAlongFlow);
+    if (comm::distributed()) key = (key ^ static_cast<std::uint64_t>(comm::size())) * 1099511628211ull; // and the rank count
     if (restart) {
+        checkRestartRanks(out, checkpoint);
         settings.solver.restart = readCheckpoint(checkpoint, key);
         info("restarting from " + checkpoint.string() + " at step " + std::to_string(settings.solver.restart->steps));
     }
@@ -369,12 +426,15 @@ RunOutcome runLbmPermeability(const CaseOptions& options, bool restart, const Su
     settings.solver.stopRequested = [] { return stopWasRequested(); };
     const PermeabilityResult result = solveGrid(grid, packing, settings);
     warnUnlessConverged(result, checkpoint);
-    if (result.lattice.interrupted) writeCheckpoint(checkpoint, key, *result.lattice.restart);
+    if (result.lattice.interrupted) writeCheckpoint(checkpoint, key, *result.lattice.restart); // each rank its own
+    if (result.lattice.converged) std::filesystem::remove(checkpoint);
+    const Json ranks = ranksJson(result.lattice);
+    if (comm::rank() != 0) return result.lattice.interrupted ? RunOutcome::Interrupted : RunOutcome::Finished;
     if (result.percolating && settings.writeFields) writeFields(out / "fields.vti", grid, result, settings.surface ? settings.boundsLower : Vec3{});
     Json json = permeabilityJson(result, settings);
     addMemoryJson(json, solid.memory);
+    json.update(ranks);
     writeJson(out / "permeability.json", json);
-    if (result.lattice.converged) std::filesystem::remove(checkpoint);
     info("permeability " + formatNumber(result.permeability, 5) + " m^2 (" + formatNumber(milliDarcy(result.permeability), 5) +
          " mD), porosity " + formatNumber(result.porosity, 4) + porosityDetail(result) +
          ", Re " + formatNumber(result.reynolds, 3) + ", Mach " + formatNumber(result.lattice.mach, 3) + ", " +

@@ -9,6 +9,8 @@
 #include "packfoam/core/Log.hpp"
 #include "packfoam/lbm/Kernel.hpp"
 
+#include "Communicator.hpp"
+
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -97,18 +99,26 @@ LatticeGeometry withBuffers(const LatticeGeometry& g, int axis, int buffer)
 /// the sample's faces, and the superficial velocity and tortuosity over the sample's nodes.
 class SampleProbe {
 public:
-    SampleProbe(const LatticeGeometry& g, int axis, int buffer, int sampleLength, std::size_t sampleCells)
+    /// `nodes`: the cells of the kernel's nodes (a rank's own in a parallel run), nullptr for
+    /// every fluid cell of `g`; the sums over the layers are taken over all ranks.
+    SampleProbe(const LatticeGeometry& g, int axis, int buffer, int sampleLength, std::size_t sampleCells,
+                const std::vector<std::int32_t>* nodes)
         : axis_(axis), sampleCells_(static_cast<double>(sampleCells))
     {
         const int length = g.cells[axis];
         count_.assign(static_cast<std::size_t>(length), 0.0);
-        for (std::size_t c = 0; c < g.cellCount(); ++c) { // fluid nodes in cell order, as Kernel::fields
-            if (g.solid[c]) continue;
+        const auto add = [&](std::size_t c) {
             const int layer = g.coordinates(c)[axis];
             layerOfNode_.push_back(layer);
             inSample_.push_back(layer >= buffer && layer < buffer + sampleLength);
             count_[static_cast<std::size_t>(layer)] += 1;
-        }
+        };
+        if (nodes)
+            for (const std::int32_t c : *nodes) add(static_cast<std::size_t>(c));
+        else
+            for (std::size_t c = 0; c < g.cellCount(); ++c) // fluid nodes in cell order, as Kernel::fields
+                if (!g.solid[c]) add(c);
+        comm::sum(count_.data(), count_.size());
         position_ = {double(buffer), double(buffer + sampleLength)};
         for (int p = 0; p < 2; ++p) {
             // The layer below the plane and the weight of the one above (1/2: a face between two layers).
@@ -122,6 +132,7 @@ public:
     {
         std::vector<double> sum(count_.size(), 0.0);
         for (std::size_t n = 0; n < layerOfNode_.size(); ++n) sum[static_cast<std::size_t>(layerOfNode_[n])] += density[n];
+        comm::sum(sum.data(), sum.size());
         std::array<double, 2> rho{};
         for (int p = 0; p < 2; ++p) {
             const auto lo = static_cast<std::size_t>(below_[p]);
@@ -146,13 +157,18 @@ public:
             for (int a = 0; a < 3; ++a) momentum[a] += density[n] * u[a];
             speed += std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
         }
+        std::array<double, 4> total{momentum[0], momentum[1], momentum[2], speed};
+        comm::sum(total.data(), total.size());
+        momentum = {total[0], total[1], total[2]};
+        speed = total[3];
         SampleVelocity out;
         for (int a = 0; a < 3; ++a) out.superficial[a] = momentum[a] / sampleCells_;
         if (momentum[axis_] != 0) out.tortuosity = speed / std::abs(momentum[axis_]);
         return out;
     }
     /// Keeps the sample's nodes of a field with `per` values per node.
-    void keepSample(std::vector<double>& field, int per) const
+    template <class T>
+    void keepSample(std::vector<T>& field, int per) const
     {
         std::size_t kept = 0;
         for (std::size_t n = 0; n < inSample_.size(); ++n)
@@ -177,6 +193,45 @@ private:
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+/// The axis a parallel run is cut along: the longest (its slabs have the smallest faces), z on
+/// a tie (the slowest in cell order, so that each rank's nodes are one range of cells).
+int decompositionAxis(const LatticeGeometry& g)
+{
+    int axis = 2;
+    for (int a = 1; a >= 0; --a)
+        if (g.cells[a] > g.cells[axis]) axis = a;
+    return axis;
+}
+
+/// The moments of every rank's nodes.
+FlowMoments allRanks(FlowMoments m)
+{
+    if (!comm::distributed()) return m;
+    std::array<double, 4> sums{m.momentum[0], m.momentum[1], m.momentum[2], m.sumSpeed};
+    comm::sum(sums.data(), sums.size());
+    m.momentum = {sums[0], sums[1], sums[2]};
+    m.sumSpeed = sums[3];
+    m.finite = !comm::any(!m.finite || !std::isfinite(m.maxSpeed));
+    m.maxSpeed = comm::max(std::isfinite(m.maxSpeed) ? m.maxSpeed : 0.0);
+    return m;
+}
+
+/// A field with `per` values per node of every rank, in the order of `cells` (each rank's node
+/// cells), on rank 0; the other ranks' fields are emptied.
+void gatherInCellOrder(std::vector<double>& field, int per, const std::vector<std::int64_t>& allCells)
+{
+    const std::vector<double> all = comm::gather(field);
+    field.clear();
+    if (comm::rank() != 0) return;
+    std::vector<std::size_t> order(allCells.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return allCells[a] < allCells[b]; });
+    field.resize(all.size());
+    const auto p = static_cast<std::size_t>(per);
+    for (std::size_t i = 0; i < order.size(); ++i)
+        for (std::size_t v = 0; v < p; ++v) field[p * i + v] = all[p * order[i] + v];
+}
 
 /// The lattice a run steps: `input` with the pressure drive's buffers added before and after it
 /// (the sample's own layers where it is periodic along the flow, else empty) and its density
@@ -283,12 +338,24 @@ LatticeSolution solveLatticePermeability(const LatticeGeometry& input, const Sol
     if (!pressure) collision.force[s.flowAxis] = s.force;
     const double nu = (s.tau - 0.5) / 3.0;
     std::unique_ptr<SparseLattice> lattice;
-    if (s.kernel == KernelChoice::Aa) lattice = std::make_unique<SparseLattice>(geometry);
+    const bool distributed = comm::distributed();
+    if (distributed && s.kernel == KernelChoice::Reference)
+        throw InputError("kernel reference runs on one rank only; run it without mpirun and -parallel, or use the AA kernel.");
+    if (distributed) {
+        // Each rank steps its slab; the nodes one link beyond it are ghosts (Lattice.hpp).
+        lattice = std::make_unique<SparseLattice>(
+            geometry, balancedSlabs(geometry, decompositionAxis(geometry), comm::size(), comm::rank()));
+        if (comm::any(lattice->nodeCount() == 0))
+            throw InputError("a rank's slab of the lattice holds no fluid node; run on fewer ranks.");
+    } else if (s.kernel == KernelChoice::Aa) {
+        lattice = std::make_unique<SparseLattice>(geometry);
+    }
     auto kernel = makeKernel(geometry, lattice, s, collision);
 
     LatticeSolution out;
     out.latticeNu = nu;
-    out.fluidNodes = kernel->nodeCount();
+    out.fluidNodes = comm::sum(std::uint64_t{kernel->nodeCount()});
+    out.rankNodes = kernel->nodeCount();
     out.bytesPerNode = kernel->bytesPerNode();
     const long interval = s.paperCriterion ? 50 : s.checkInterval + s.checkInterval % 2;
     double kPrev = std::nan(""), sumPrev = std::nan(""), previousChange = std::nan("");
@@ -300,7 +367,9 @@ LatticeSolution solveLatticePermeability(const LatticeGeometry& input, const Sol
     std::optional<SampleProbe> sample;
     std::vector<double> velocity, density;
     if (buffered) {
-        sample.emplace(geometry, s.flowAxis, s.buffer, input.cells[s.flowAxis], input.cellCount());
+        std::vector<std::int32_t> own;
+        if (distributed) own.assign(lattice->cellOfNode().begin(), lattice->cellOfNode().begin() + static_cast<std::ptrdiff_t>(lattice->nodeCount()));
+        sample.emplace(geometry, s.flowAxis, s.buffer, input.cells[s.flowAxis], input.cellCount(), distributed ? &own : nullptr);
         out.planes = {0, double(input.cells[s.flowAxis])};
         out.bufferCells = s.buffer;
         out.periodicBuffers = periodicBuffers;
@@ -316,7 +385,7 @@ LatticeSolution solveLatticePermeability(const LatticeGeometry& input, const Sol
         kernel->advance(interval);
         stepSeconds += std::chrono::duration<double>(Clock::now() - t0).count();
         out.steps += interval;
-        const FlowMoments m = kernel->moments();
+        const FlowMoments m = allRanks(kernel->moments());
         measure(*kernel, m, measuring, velocity, density, out);
         out.relativeChange = std::abs(out.latticePermeability - kPrev) / std::abs(out.latticePermeability);
         bool converged = out.relativeChange < s.tolerance;
@@ -336,7 +405,7 @@ LatticeSolution solveLatticePermeability(const LatticeGeometry& input, const Sol
             out.converged = true;
             break;
         }
-        if (s.stopRequested && s.stopRequested()) {
+        if (comm::any(s.stopRequested && s.stopRequested())) { // every rank stops at the same check
             out.interrupted = true;
             out.restart = RestartState{kernel->state(), out.steps, out.latticePermeability};
             break;
@@ -346,9 +415,18 @@ LatticeSolution solveLatticePermeability(const LatticeGeometry& input, const Sol
     out.mlups = stepSeconds > 0 ? static_cast<double>(out.fluidNodes) * (out.steps - firstStep) / stepSeconds * 1e-6 : 0;
     if (s.keepFields) {
         kernel->fields(out.velocity, out.density);
+        std::vector<std::int64_t> cells;
+        if (distributed)
+            for (std::size_t n = 0; n < kernel->nodeCount(); ++n) cells.push_back(lattice->cellOfNode()[n]);
         if (sample) {
             sample->keepSample(out.velocity, 3);
             sample->keepSample(out.density, 1);
+            if (distributed) sample->keepSample(cells, 1);
+        }
+        if (distributed) { // on rank 0, in cell order as on one rank
+            const std::vector<std::int64_t> allCells = comm::gather(cells);
+            gatherInCellOrder(out.velocity, 3, allCells);
+            gatherInCellOrder(out.density, 1, allCells);
         }
     }
     return out;

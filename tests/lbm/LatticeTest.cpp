@@ -7,6 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include "packfoam/core/Error.hpp"
+
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -244,4 +247,70 @@ TEST(BoundaryLinks, PressureFacesWallsAndCuts)
     g.interpolation = WallInterpolation::Bouzidi;
     EXPECT_EQ(g.boundaryLink(cell, 1).kind, BoundaryLink::Kind::Bouzidi);
     EXPECT_TRUE(g.boundaryLink(cell, 1).upstreamFluid);
+}
+
+namespace {
+
+/// A lattice with solid scattered through it, periodic along x and z, walled along y.
+LatticeGeometry porous()
+{
+    auto g = LatticeGeometry::empty({6, 5, 9}, {true, false, true});
+    for (std::size_t c = 0; c < g.cellCount(); ++c) g.solid[c] = (c * 7919 % 11) < 3;
+    return g;
+}
+
+} // namespace
+
+TEST(SlabDecomposition, BalancesFluidAndKeepsEveryRankALayer)
+{
+    auto g = porous();
+    for (std::size_t c = 0; c < g.cellCount(); ++c) // the upper half is solid but for one column
+        if (g.coordinates(c)[2] >= 5 && g.coordinates(c)[0] > 0) g.solid[c] = 1;
+    const SlabDecomposition d = balancedSlabs(g, 2, 3, 0);
+    ASSERT_EQ(d.start.size(), 4u);
+    EXPECT_EQ(d.start.front(), 0);
+    EXPECT_EQ(d.start.back(), 9);
+    for (int r = 0; r < 3; ++r) EXPECT_LT(d.start[r], d.start[r + 1]);
+    EXPECT_LE(d.start[2], 5); // the fluid is in the lower half: two of three ranks there
+    EXPECT_EQ(d.owner(0), 0);
+    EXPECT_EQ(d.owner(8), 2);
+    EXPECT_THROW(balancedSlabs(g, 2, 10, 0), InputError);
+}
+
+TEST(SlabDecomposition, HaloSlotsMatchAcrossRanks)
+{
+    // Every slot a rank sends to a neighbour is one that neighbour receives, in the same order,
+    // for the same cell and population; every AA target of an own node is an own or a ghost node.
+    const auto g = porous();
+    for (int ranks : {2, 3, 4}) {
+        for (int axis : {0, 2}) {
+            std::vector<SparseLattice> lattices;
+            std::size_t nodes = 0;
+            for (int r = 0; r < ranks; ++r) {
+                lattices.emplace_back(g, balancedSlabs(g, axis, ranks, r));
+                nodes += lattices.back().nodeCount();
+            }
+            EXPECT_EQ(nodes, g.fluidCount());
+            for (int r = 0; r < ranks; ++r) {
+                const SparseLattice& mine = lattices[static_cast<std::size_t>(r)];
+                const std::size_t all = mine.nodeCount() + mine.ghostCount();
+                const auto slots = mine.aaSlots(all, mine.nodeCount());
+                for (const std::int32_t s : slots) EXPECT_LT(static_cast<std::size_t>(s) % all, all);
+                for (const HaloNeighbour& h : mine.halo()) {
+                    const SparseLattice& other = lattices[static_cast<std::size_t>(h.rank)];
+                    const auto back = std::find_if(other.halo().begin(), other.halo().end(),
+                                                   [&](const HaloNeighbour& o) { return o.rank == r; });
+                    ASSERT_NE(back, other.halo().end());
+                    ASSERT_EQ(h.border.size(), back->ghost.size());
+                    ASSERT_FALSE(h.border.empty());
+                    for (std::size_t i = 0; i < h.border.size(); ++i) {
+                        EXPECT_EQ(mine.cellOfNode()[h.border[i].first], other.cellOfNode()[back->ghost[i].first]);
+                        EXPECT_EQ(h.border[i].second, back->ghost[i].second);
+                        EXPECT_LT(static_cast<std::size_t>(h.border[i].first), mine.nodeCount());
+                        EXPECT_GE(static_cast<std::size_t>(back->ghost[i].first), other.nodeCount());
+                    }
+                }
+            }
+        }
+    }
 }

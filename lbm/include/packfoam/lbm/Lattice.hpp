@@ -116,21 +116,56 @@ std::string percolationFailure(const PoreClusters& clusters, const LatticeGeomet
 /// density plane) stays as it was. Returns the cells removed.
 std::size_t removeIsolatedPores(LatticeGeometry& geometry, const PoreClusters& clusters);
 
+/// A parallel run's split of the lattice into slabs along `axis`: rank r owns the cell layers
+/// [start[r], start[r + 1]).
+struct SlabDecomposition {
+    int axis = 2;
+    std::vector<int> start; ///< size ranks + 1, start[0] = 0, start.back() = cells[axis]
+    int rank = 0;
+    int ranks() const { return static_cast<int>(start.size()) - 1; }
+    /// The rank owning layer `layer` (in [0, cells[axis])).
+    int owner(int layer) const;
+};
+
+/// Slabs along `axis` balanced by the fluid cells each holds (each at least one layer thick), for
+/// `ranks` ranks; InputError when the axis has fewer layers than ranks.
+SlabDecomposition balancedSlabs(const LatticeGeometry& geometry, int axis, int ranks, int rank);
+
+/// The populations a rank exchanges with one neighbouring rank each step: the AA slots (node,
+/// q) of its own border nodes that the neighbour's nodes read and write, and those of its ghost
+/// nodes (copies of the neighbour's border nodes), both in the order of (global cell, q), which
+/// is the same on either side.
+struct HaloNeighbour {
+    int rank = 0;
+    std::vector<std::pair<std::int32_t, int>> border; ///< (owned node, q)
+    std::vector<std::pair<std::int32_t, int>> ghost;  ///< (ghost node, q)
+};
+
 /// Fluid nodes only: node n lives in cell cellOfNode[n]; nodeOfCell is -1 for solid cells.
+/// With a SlabDecomposition the nodes are those of the rank's slab (nodeCount(), in cell order),
+/// then the ghost nodes (ghostCount(), in cell order): the other ranks' fluid cells one link away,
+/// whose slots the kernel reads and writes but never steps.
 class SparseLattice {
 public:
     explicit SparseLattice(const LatticeGeometry& geometry);
+    SparseLattice(const LatticeGeometry& geometry, const SlabDecomposition& slabs);
 
     const LatticeGeometry& geometry() const { return geometry_; }
-    std::size_t nodeCount() const { return cellOfNode_.size(); }
+    /// The nodes that are stepped (a rank's own).
+    std::size_t nodeCount() const { return owned_; }
+    /// The ghost nodes after them (0 without a decomposition).
+    std::size_t ghostCount() const { return cellOfNode_.size() - owned_; }
+    /// The neighbouring ranks and what crosses to each (empty without a decomposition).
+    const std::vector<HaloNeighbour>& halo() const { return halo_; }
     const std::vector<std::int32_t>& cellOfNode() const { return cellOfNode_; }
     const std::vector<std::int32_t>& nodeOfCell() const { return nodeOfCell_; }
 
-    /// The AA pattern's in-place target of population q (1..18) leaving node n:
+    /// The AA pattern's in-place target of population q (1..18) leaving node n (of the
+    /// nodeCount() stepped; a target may be a ghost node):
     /// q*stride + neighbour, or opposite(q)*stride + n when the link hits a solid or a wall
     /// (halfway bounce-back). Entry (q-1)*slotStride + n, values checked to fit in int32.
     std::vector<std::int32_t> aaSlots(std::size_t stride, std::size_t slotStride) const;
-    /// Every link of a fluid node that is closed by anything but halfway bounce-back,
+    /// Every link of a stepped fluid node that is closed by anything but halfway bounce-back,
     /// as (node, q, how), in node order.
     struct SpecialLink {
         std::int32_t node;
@@ -140,9 +175,13 @@ public:
     std::vector<SpecialLink> specialLinks() const;
 
 private:
+    void buildHalo(const SlabDecomposition& slabs);
+
     LatticeGeometry geometry_;
     std::vector<std::int32_t> cellOfNode_;
     std::vector<std::int32_t> nodeOfCell_;
+    std::size_t owned_ = 0;
+    std::vector<HaloNeighbour> halo_;
 };
 
 } // namespace packfoam::lbm

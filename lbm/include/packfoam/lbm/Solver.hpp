@@ -99,6 +99,7 @@ struct LatticeSolution {
     double mlups = 0;               ///< million fluid-node updates per second
     double bytesPerNode = 0;
     std::size_t fluidNodes = 0;     ///< nodes stepped, buffers included
+    std::size_t rankNodes = 0;      ///< of them, this rank's (all of them on one rank); bytesPerNode is this rank's
     std::vector<double> velocity;   ///< 3 per fluid node of the sample, buffers left out (keepFields)
     std::vector<double> density;
     std::optional<RestartState> restart; ///< when interrupted

@@ -1,0 +1,160 @@
+// MPI behind ParallelRun (Parallel.hpp) and the collectives of Communicator.hpp: the only file
+// that includes mpi.h. Built without MPI (PACKFOAM_HAVE_MPI unset), every operation is that of
+// one rank and -parallel is refused.
+#include "packfoam/lbm/Parallel.hpp"
+
+#include "Communicator.hpp"
+#include "packfoam/core/Error.hpp"
+
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+#if defined(PACKFOAM_HAVE_MPI)
+#include <mpi.h>
+#endif
+
+namespace packfoam::lbm {
+
+namespace {
+
+int worldRank_ = 0;
+int worldSize_ = 1;
+
+/// Whether a launcher (mpirun, mpiexec, srun) started this process: OpenMPI, PMIx and MPICH
+/// (Hydra, Slurm's PMI) each set one of these in every rank's environment.
+bool launchedByMpirun()
+{
+    for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_SIZE", "PMI_RANK"})
+        if (std::getenv(name)) return true;
+    return false;
+}
+
+} // namespace
+
+bool parallelBuilt()
+{
+#if defined(PACKFOAM_HAVE_MPI)
+    return true;
+#else
+    return false;
+#endif
+}
+
+ParallelRun::ParallelRun(bool parallel)
+{
+    if (!parallel) return;
+#if defined(PACKFOAM_HAVE_MPI)
+    if (!launchedByMpirun())
+        throw InputError("-parallel needs mpirun: start the ranks with 'mpirun -np N lbmPermeability -parallel -case DIR' "
+                         "(OpenMP's threads are set per rank with OMP_NUM_THREADS); without -parallel lbmPermeability "
+                         "runs on one process.");
+    int provided = 0;
+    // Only the main thread calls MPI; the kernels' OpenMP threads never do.
+    MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+    started_ = true;
+    MPI_Comm_rank(MPI_COMM_WORLD, &worldRank_);
+    MPI_Comm_size(MPI_COMM_WORLD, &worldSize_);
+#else
+    throw InputError("-parallel: this lbmPermeability was built without MPI (CMake found no MPI, or PACKFOAM_MPI is OFF); "
+                     "install libopenmpi-dev (etc/packages) and rebuild, or run without -parallel.");
+#endif
+}
+
+ParallelRun::~ParallelRun()
+{
+#if defined(PACKFOAM_HAVE_MPI)
+    if (started_) MPI_Finalize();
+#endif
+    worldRank_ = 0;
+    worldSize_ = 1;
+}
+
+int worldRank() { return worldRank_; }
+int worldSize() { return worldSize_; }
+
+namespace comm {
+
+int rank() { return worldRank_; }
+int size() { return worldSize_; }
+
+#if defined(PACKFOAM_HAVE_MPI)
+
+void sum(double* v, std::size_t n)
+{
+    if (worldSize_ > 1) MPI_Allreduce(MPI_IN_PLACE, v, static_cast<int>(n), MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+}
+
+void sum(std::uint64_t* v, std::size_t n)
+{
+    if (worldSize_ > 1) MPI_Allreduce(MPI_IN_PLACE, v, static_cast<int>(n), MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
+}
+
+double max(double v)
+{
+    if (worldSize_ > 1) MPI_Allreduce(MPI_IN_PLACE, &v, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+    return v;
+}
+
+bool any(bool v)
+{
+    int flag = v ? 1 : 0;
+    if (worldSize_ > 1) MPI_Allreduce(MPI_IN_PLACE, &flag, 1, MPI_INT, MPI_LOR, MPI_COMM_WORLD);
+    return flag != 0;
+}
+
+void exchange(const std::vector<Transfer>& transfers)
+{
+    if (worldSize_ == 1 || transfers.empty()) return;
+    std::vector<MPI_Request> requests;
+    requests.reserve(2 * transfers.size());
+    constexpr int tag = 17;
+    for (const Transfer& t : transfers) {
+        requests.emplace_back();
+        MPI_Irecv(t.recv, static_cast<int>(t.recvBytes), MPI_BYTE, t.rank, tag, MPI_COMM_WORLD, &requests.back());
+    }
+    for (const Transfer& t : transfers) {
+        requests.emplace_back();
+        MPI_Isend(t.send, static_cast<int>(t.sendBytes), MPI_BYTE, t.rank, tag, MPI_COMM_WORLD, &requests.back());
+    }
+    MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
+}
+
+namespace {
+
+template <class T>
+std::vector<T> gatherAs(const std::vector<T>& mine, MPI_Datatype type)
+{
+    if (worldSize_ == 1) return mine;
+    const int count = static_cast<int>(mine.size());
+    std::vector<int> counts(static_cast<std::size_t>(worldSize_)), offsets(static_cast<std::size_t>(worldSize_), 0);
+    MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+    std::vector<T> all;
+    if (worldRank_ == 0) {
+        for (std::size_t r = 1; r < counts.size(); ++r) offsets[r] = offsets[r - 1] + counts[r - 1];
+        all.resize(static_cast<std::size_t>(offsets.back() + counts.back()));
+    }
+    MPI_Gatherv(mine.data(), count, type, all.data(), counts.data(), offsets.data(), type, 0, MPI_COMM_WORLD);
+    return all;
+}
+
+} // namespace
+
+std::vector<double> gather(const std::vector<double>& mine) { return gatherAs(mine, MPI_DOUBLE); }
+std::vector<std::int64_t> gather(const std::vector<std::int64_t>& mine) { return gatherAs(mine, MPI_INT64_T); }
+
+#else
+
+void sum(double*, std::size_t) {}
+void sum(std::uint64_t*, std::size_t) {}
+double max(double v) { return v; }
+bool any(bool v) { return v; }
+void exchange(const std::vector<Transfer>&) {}
+std::vector<double> gather(const std::vector<double>& mine) { return mine; }
+std::vector<std::int64_t> gather(const std::vector<std::int64_t>& mine) { return mine; }
+
+#endif
+
+} // namespace comm
+
+} // namespace packfoam::lbm

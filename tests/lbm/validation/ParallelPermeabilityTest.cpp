@@ -1,0 +1,155 @@
+// lbmPermeability on MPI ranks (lbm/src/Parallel.cpp, the slabs and halo of lbm/src/Lattice.cpp,
+// the exchange of lbm/src/AaKernel.cpp): `mpirun -np N lbmPermeability -parallel` on 2, 3 and 4
+// ranks (oversubscribed) takes the serial run's steps and gives its k to 1e-12 relative, with
+// every boundary of lbmDict and both drives; only the order of the sums over ranks differs.
+// Also: -parallel outside mpirun, and a restart on another rank count, are refused.
+#include "packfoam/core/AtomicFile.hpp"
+#include "packfoam/core/Json.hpp"
+#include "packfoam/core/Packing.hpp"
+#include "packfoam/core/Executable.hpp"
+#include "packfoam/lbm/Parallel.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "TestSupport.hpp"
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <tuple>
+
+using namespace packfoam;
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+namespace {
+
+std::string readText(const fs::path& file)
+{
+    std::ifstream in(file);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+/// Three spheres of different radii, off-centre, in a 1 mm cube: no symmetry that would hide a
+/// population sent to the wrong rank or node.
+Packing threeSpheres()
+{
+    Packing p;
+    p.box.length = {1e-3, 1e-3, 1e-3};
+    p.box.periodic = {true, true, true};
+    p.spheres.push_back({{0.3e-3, 0.35e-3, 0.2e-3}, 0.22e-3});
+    p.spheres.push_back({{0.72e-3, 0.6e-3, 0.55e-3}, 0.27e-3});
+    p.spheres.push_back({{0.25e-3, 0.8e-3, 0.9e-3}, 0.18e-3}); // cut by the periodic faces
+    return p;
+}
+
+class ParallelCase : public test::CaseFolderTest {
+protected:
+    void SetUp() override
+    {
+        test::CaseFolderTest::SetUp();
+        if (!lbm::parallelBuilt()) GTEST_SKIP() << "lbmPermeability is built without MPI";
+        if (!findExecutable("mpirun")) GTEST_SKIP() << "mpirun is not on PATH (apt-get install openmpi-bin)";
+        if (!fs::exists(app())) GTEST_SKIP() << "lbmPermeability is not built; build that target";
+        // As root OpenMPI refuses to start without these; oversubscribed ranks should yield.
+        ::setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
+        ::setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+        ::setenv("OMPI_MCA_mpi_yield_when_idle", "1", 1);
+        ::setenv("OMP_NUM_THREADS", "1", 1);
+        writePackingCsv(dir_ / "constant/packing.csv", threeSpheres());
+    }
+    static fs::path app() { return fs::path(PACKFOAM_BIN_DIR) / "lbmPermeability"; }
+    /// Runs the app on `ranks` ranks (0: without mpirun and -parallel); its exit code, the log in log_.
+    int run(int ranks, const std::string& extra = "")
+    {
+        const fs::path log = dir_ / "log";
+        std::string cmd = app().string() + " -case " + dir_.string() + extra;
+        if (ranks > 0) cmd = "mpirun --oversubscribe -np " + std::to_string(ranks) + " " + app().string() + " -parallel -case " + dir_.string() + extra;
+        const int rc = std::system((cmd + " > " + log.string() + " 2>&1").c_str());
+        log_ = readText(log);
+        return rc;
+    }
+    Json result() const { return readJson(dir_ / "postProcessing/lbmPermeability/permeability.json"); }
+    std::string log_;
+};
+
+using Setup = std::tuple<std::string, std::string>; // boundary, drive
+
+class ParallelEquality : public ParallelCase, public ::testing::WithParamInterface<Setup> {};
+
+} // namespace
+
+TEST_P(ParallelEquality, RanksGiveTheSerialStepsAndPermeability)
+{
+    const auto& [boundary, drive] = GetParam();
+    // The pressure drive along z with its buffers: the slabs cut the flow, the density planes
+    // sit on the first and last rank. The body force along x with walls: the slabs (along z)
+    // cut across the flow and the side walls.
+    const std::string flow = drive == "pressure" ? "z" : "x";
+    writeTextFile(dir_ / "system/lbmDict",
+                  "packing \"constant/packing.csv\"; resolution 14; precision double; tolerance 1e-7; maxSteps 6000;\n"
+                  "checkInterval 50; writeFields true; conduction false; sides wall; boundary " + boundary +
+                      "; drive " + drive + "; flowDirection " + flow + ";\n");
+    ASSERT_EQ(run(0), 0) << log_;
+    const Json serial = result();
+    ASSERT_TRUE(serial["converged"].get<bool>()) << log_;
+    const double k = serial["permeability"].get<double>();
+    ASSERT_GT(k, 0);
+    const auto vti = readText(dir_ / "postProcessing/lbmPermeability/fields.vti");
+    for (int ranks : {1, 2, 3, 4}) {
+        SCOPED_TRACE(std::to_string(ranks) + " ranks");
+        fs::remove(dir_ / "postProcessing/lbmPermeability/permeability.json");
+        ASSERT_EQ(run(ranks), 0) << log_;
+        const Json parallel = result();
+        EXPECT_EQ(parallel["steps"].get<long>(), serial["steps"].get<long>());
+        EXPECT_NEAR(parallel["permeability"].get<double>() / k, 1.0, 1e-12);
+        EXPECT_NEAR(parallel["tortuosity"].get<double>() / serial["tortuosity"].get<double>(), 1.0, 1e-12);
+        EXPECT_EQ(parallel["ranks"].get<int>(), ranks);
+        ASSERT_EQ(parallel["memoryPerRank"].size(), static_cast<std::size_t>(ranks));
+        std::uint64_t nodes = 0;
+        for (const Json& r : parallel["memoryPerRank"]) nodes += r["fluidNodes"].get<std::uint64_t>();
+        EXPECT_EQ(nodes, serial["fluidNodes"].get<std::uint64_t>());
+        // The fields, gathered on rank 0 in cell order: the serial ones but for the last bits (a
+        // field out of order would differ in most of its bytes).
+        const auto parallelVti = readText(dir_ / "postProcessing/lbmPermeability/fields.vti");
+        ASSERT_EQ(parallelVti.size(), vti.size());
+        std::size_t differing = 0;
+        for (std::size_t i = 0; i < vti.size(); ++i) differing += parallelVti[i] != vti[i];
+        EXPECT_LT(differing, vti.size() / 4);
+        // One voice: rank 0 alone prints the result line.
+        std::size_t lines = 0;
+        for (std::size_t at = log_.find("permeability "); at != std::string::npos; at = log_.find("permeability ", at + 1))
+            if (at == 0 || log_[at - 1] == '\n') ++lines;
+        EXPECT_EQ(lines, 1u) << log_;
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryBoundaryAndDrive, ParallelEquality,
+                         ::testing::Combine(::testing::Values("cli", "bouzidi", "halfway"),
+                                            ::testing::Values("pressure", "bodyForce")),
+                         [](const auto& info) { return std::get<0>(info.param) + "_" + std::get<1>(info.param); });
+
+TEST_F(ParallelCase, RefusesParallelOutsideMpirun)
+{
+    writeTextFile(dir_ / "system/lbmDict", "packing \"constant/packing.csv\"; resolution 8;\n");
+    ::unsetenv("OMPI_COMM_WORLD_SIZE");
+    EXPECT_NE(run(0, " -parallel"), 0);
+    EXPECT_THAT(log_, HasSubstr("-parallel needs mpirun"));
+}
+
+TEST_F(ParallelCase, RefusesARestartOnAnotherRankCount)
+{
+    writeTextFile(dir_ / "system/lbmDict", "packing \"constant/packing.csv\"; resolution 8; writeFields false;\n");
+    // What a run stopped on 3 ranks leaves (the contents are not read: the count is refused first).
+    for (int r = 0; r < 3; ++r)
+        writeTextFile(dir_ / ("postProcessing/lbmPermeability/checkpoint-rank" + std::to_string(r) + "-of-3.bin"), "x");
+    EXPECT_NE(run(2, " -restart"), 0);
+    EXPECT_THAT(log_, HasSubstr("no checkpoint for 2 ranks; the run was stopped on 3 ranks"));
+    EXPECT_NE(run(0, " -restart"), 0);
+    EXPECT_THAT(log_, HasSubstr("no checkpoint for 1 rank; the run was stopped on 3 ranks"));
+}
