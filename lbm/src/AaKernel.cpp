@@ -36,7 +36,7 @@ public:
 
     AaKernel(const SparseLattice& lattice, const typename Collision::template Parameters<double>& p, bool fuse)
         : nodes_(lattice.nodeCount()), stride_(aa::paddedStride(nodes_ + lattice.ghostCount(), sizeof(R))),
-          p_(Collision::template cast<R>(p)), f_(19 * stride_), fuse_(fuse && lattice.halo().empty())
+          p_(Collision::template cast<R>(p)), f_(19 * stride_), fuse_(fuse)
     {
         R* f = f_.data();
         const std::size_t n = nodes_ + lattice.ghostCount(), fs = stride_;
@@ -57,6 +57,13 @@ public:
             out.recvBuffer.resize(out.sendBuffer.size());
             halo_.push_back(std::move(out));
         }
+        // The blocks whose even-step output crosses: stepped first, so that it can be sent while
+        // the fused sweep takes the rest.
+        evenFirst_.assign((nodes_ + block - 1) / block, 0);
+        for (const HaloNeighbour& h : lattice.halo())
+            for (const auto& entry : h.border) evenFirst_[static_cast<std::size_t>(entry.first) / block] = 1;
+        for (std::size_t k = 0; k < evenFirst_.size(); ++k)
+            if (evenFirst_[k]) borderBlocks_.push_back(k);
     }
 
     std::vector<double> state() const override
@@ -160,7 +167,15 @@ private:
     template <bool Plain>
     void stepPair()
     {
-        if (!halo_.empty()) { // another rank's nodes between the half-steps
+        if (!halo_.empty() && schedule_.lag() > 0) {
+            // Another rank's nodes: the border blocks' even steps, their output sent, then the
+            // fused sweep of the rest (the odd steps that read ghost slots are among its deferred
+            // ones: their moves reach outside the window), then what crossed back.
+            borderEvenSteps<Plain>();
+            exchange(true);
+            fusedSteps<Plain>(evenFirst_.data());
+            exchange(false);
+        } else if (!halo_.empty()) {
             halfStep<false, Plain>();
             exchange(true);
             halfStep<true, Plain>();
@@ -299,8 +314,22 @@ private:
     /// (where the periodic wrap sends links across the lattice). Every half-step of every block runs
     /// exactly as in halfStep(), in an order that respects what each reads: the same result, bit
     /// for bit.
+    /// The even half-step of the blocks whose output crosses to another rank (borderBlocks_).
     template <bool Plain>
-    void fusedSteps()
+    void borderEvenSteps()
+    {
+        R* __restrict f = f_.data();
+        const Parameters p = p_;
+        const bool pending = pending_;
+        const std::size_t count = borderBlocks_.size();
+        const std::size_t* blocks = borderBlocks_.data();
+#pragma omp parallel for schedule(static) if (schedule_.team() > 1) num_threads(schedule_.team())
+        for (std::size_t i = 0; i < count; ++i) stepBlock<false, Plain>(f, blocks[i], p, pending);
+    }
+
+    /// `evenDone`: blocks whose even step was already taken (borderEvenSteps), or nullptr.
+    template <bool Plain>
+    void fusedSteps(const std::uint8_t* evenDone = nullptr)
     {
         R* __restrict f = f_.data();
         const Parameters p = p_;
@@ -314,14 +343,15 @@ private:
             const int first = omp_get_thread_num(), step = omp_get_num_threads();
             for (int c = first; c < team; c += step)
                 for (std::size_t k = chunkStart[c + 1] - lag; k < chunkStart[c + 1]; ++k)
-                    stepBlock<false, Plain>(f, k, p, pending);
+                    if (!evenDone || !evenDone[k]) stepBlock<false, Plain>(f, k, p, pending);
 #pragma omp barrier
             for (int c = first; c < team; c += step) {
                 const std::size_t s = chunkStart[c], evenEnd = chunkStart[c + 1] - lag;
                 const std::size_t e = chunkStart[c + 1];
                 for (std::size_t q0 = s; q0 < e; q0 += fusedBatch) {
                     const std::size_t q1 = std::min(e, q0 + fusedBatch);
-                    for (std::size_t q = q0; q < std::min(q1, evenEnd); ++q) stepBlock<false, Plain>(f, q, p, pending);
+                    for (std::size_t q = q0; q < std::min(q1, evenEnd); ++q)
+                        if (!evenDone || !evenDone[q]) stepBlock<false, Plain>(f, q, p, pending);
                     for (std::size_t q = std::max(q0, s + lag); q < q1; ++q)
                         if (!deferred[q - lag]) stepBlock<true, Plain>(f, q - lag, p, true);
                 }
@@ -427,6 +457,8 @@ private:
     bool pending_ = false;              ///< links to close at the next gather (none before the first step or after setState)
     bool fuse_ = true;                  ///< take an even and an odd half-step in one sweep where the lattice allows
     std::vector<Halo> halo_;            ///< the neighbouring ranks (none on one rank)
+    std::vector<std::uint8_t> evenFirst_;   ///< per block: its even-step output crosses to another rank
+    std::vector<std::size_t> borderBlocks_; ///< those blocks
 };
 
 } // namespace

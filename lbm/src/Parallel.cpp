@@ -5,6 +5,7 @@
 
 #include "Communicator.hpp"
 #include "packfoam/core/Error.hpp"
+#include "packfoam/core/Log.hpp"
 
 #include <cstdlib>
 #include <cstring>
@@ -43,7 +44,13 @@ bool parallelBuilt()
 
 ParallelRun::ParallelRun(bool parallel)
 {
-    if (!parallel) return;
+    if (!parallel) {
+        const char* ranks = std::getenv("OMPI_COMM_WORLD_SIZE");
+        if (ranks && std::atoi(ranks) > 1)
+            warning("started by mpirun on " + std::string(ranks) + " ranks without -parallel: each rank runs the whole case "
+                    "and writes the same files; add -parallel to share the lattice among them.");
+        return;
+    }
 #if defined(PACKFOAM_HAVE_MPI)
     if (!launchedByMpirun())
         throw InputError("-parallel needs mpirun: start the ranks with 'mpirun -np N lbmPermeability -parallel -case DIR' "
