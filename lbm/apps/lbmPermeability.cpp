@@ -23,7 +23,7 @@ int main(int argc, char** argv)
     packfoam::CaseOptions options;
     packfoam::addCaseOptions(app, options);
     bool restart = false;
-    app.add_flag("--restart", restart, "continue from postProcessing/lbmPermeability/checkpoint.bin");
+    app.add_flag("--restart", restart, "continue from postProcessing/lbmPermeability/checkpoint.bin (with -parallel: checkpoint-rank<r>-of-<N>.bin, on the same N)");
     bool parallel = false;
     app.add_flag("--parallel", parallel, "run on the ranks mpirun started (mpirun -np N lbmPermeability -parallel)");
     bool interrupted = false;
