@@ -153,3 +153,17 @@ TEST_F(ParallelCase, RefusesARestartOnAnotherRankCount)
     EXPECT_NE(run(0, " -restart"), 0);
     EXPECT_THAT(log_, HasSubstr("no checkpoint for 1 rank; the run was stopped on 3 ranks"));
 }
+
+TEST_F(ParallelCase, AnUnstableRunStopsEveryRankWithOneError)
+{
+    // A force far outside the Stokes regime: the Mach guard, voted over the ranks, stops all of
+    // them at the same check; rank 0 alone says why, and nothing is written.
+    writeTextFile(dir_ / "system/lbmDict", "packing \"constant/packing.csv\"; resolution 12; drive bodyForce; sides periodic;\n"
+                                           "latticeForce 0.01; checkInterval 20; conduction false;\n");
+    EXPECT_NE(run(3), 0);
+    std::size_t errors = 0;
+    for (std::size_t at = log_.find("Error: "); at != std::string::npos; at = log_.find("Error: ", at + 1)) ++errors;
+    EXPECT_EQ(errors, 1u) << log_;
+    EXPECT_THAT(log_, HasSubstr("the flow left the Stokes regime"));
+    EXPECT_FALSE(fs::exists(dir_ / "postProcessing/lbmPermeability/permeability.json"));
+}
