@@ -13,6 +13,7 @@
 #include "aa/MovePlan.hpp"
 #include "aa/Schedule.hpp"
 #include "aa/Zmm.hpp"
+#include "Communicator.hpp"
 #include "packfoam/core/Error.hpp"
 
 #include <omp.h>
@@ -34,11 +35,11 @@ public:
     using Parameters = typename Collision::template Parameters<R>;
 
     AaKernel(const SparseLattice& lattice, const typename Collision::template Parameters<double>& p, bool fuse)
-        : nodes_(lattice.nodeCount()), stride_(aa::paddedStride(nodes_, sizeof(R))), p_(Collision::template cast<R>(p)),
-          f_(19 * stride_), fuse_(fuse)
+        : nodes_(lattice.nodeCount()), stride_(aa::paddedStride(nodes_ + lattice.ghostCount(), sizeof(R))),
+          p_(Collision::template cast<R>(p)), f_(19 * stride_), fuse_(fuse)
     {
         R* f = f_.data();
-        const std::size_t n = nodes_, fs = stride_;
+        const std::size_t n = nodes_ + lattice.ghostCount(), fs = stride_;
         // First touch by the threads that will step these nodes.
 #pragma omp parallel for schedule(static) if (n >= parallelNodes)
         for (std::size_t node = 0; node < n; ++node) {
@@ -47,6 +48,22 @@ public:
         }
         links_.build(lattice, nodes_);
         plan_.build(lattice.aaSlots(stride_, nodes_), nodes_);
+        for (const HaloNeighbour& h : lattice.halo()) {
+            Halo out;
+            out.rank = h.rank;
+            for (const auto& [node, q] : h.border) out.border.push_back(static_cast<std::size_t>(q) * stride_ + static_cast<std::size_t>(node));
+            for (const auto& [node, q] : h.ghost) out.ghost.push_back(static_cast<std::size_t>(q) * stride_ + static_cast<std::size_t>(node));
+            out.sendBuffer.resize(std::max(out.border.size(), out.ghost.size()));
+            out.recvBuffer.resize(out.sendBuffer.size());
+            halo_.push_back(std::move(out));
+        }
+        // The blocks whose even-step output crosses: stepped first, so that it can be sent while
+        // the fused sweep takes the rest.
+        evenFirst_.assign((nodes_ + block - 1) / block, 0);
+        for (const HaloNeighbour& h : lattice.halo())
+            for (const auto& entry : h.border) evenFirst_[static_cast<std::size_t>(entry.first) / block] = 1;
+        for (std::size_t k = 0; k < evenFirst_.size(); ++k)
+            if (evenFirst_[k]) borderBlocks_.push_back(k);
     }
 
     std::vector<double> state() const override
@@ -150,7 +167,20 @@ private:
     template <bool Plain>
     void stepPair()
     {
-        if (schedule_.lag() > 0) {
+        if (!halo_.empty() && schedule_.lag() > 0) {
+            // Another rank's nodes: the border blocks' even steps, their output sent, then the
+            // fused sweep of the rest (the odd steps that read ghost slots are among its deferred
+            // ones: their moves reach outside the window), then what crossed back.
+            borderEvenSteps<Plain>();
+            exchange(true);
+            fusedSteps<Plain>(evenFirst_.data());
+            exchange(false);
+        } else if (!halo_.empty()) {
+            halfStep<false, Plain>();
+            exchange(true);
+            halfStep<true, Plain>();
+            exchange(false);
+        } else if (schedule_.lag() > 0) {
             fusedSteps<Plain>();
         } else {
             halfStep<false, Plain>();
@@ -284,8 +314,22 @@ private:
     /// (where the periodic wrap sends links across the lattice). Every half-step of every block runs
     /// exactly as in halfStep(), in an order that respects what each reads: the same result, bit
     /// for bit.
+    /// The even half-step of the blocks whose output crosses to another rank (borderBlocks_).
     template <bool Plain>
-    void fusedSteps()
+    void borderEvenSteps()
+    {
+        R* __restrict f = f_.data();
+        const Parameters p = p_;
+        const bool pending = pending_;
+        const std::size_t count = borderBlocks_.size();
+        const std::size_t* blocks = borderBlocks_.data();
+#pragma omp parallel for schedule(static) if (schedule_.team() > 1) num_threads(schedule_.team())
+        for (std::size_t i = 0; i < count; ++i) stepBlock<false, Plain>(f, blocks[i], p, pending);
+    }
+
+    /// `evenDone`: blocks whose even step was already taken (borderEvenSteps), or nullptr.
+    template <bool Plain>
+    void fusedSteps(const std::uint8_t* evenDone = nullptr)
     {
         R* __restrict f = f_.data();
         const Parameters p = p_;
@@ -299,14 +343,15 @@ private:
             const int first = omp_get_thread_num(), step = omp_get_num_threads();
             for (int c = first; c < team; c += step)
                 for (std::size_t k = chunkStart[c + 1] - lag; k < chunkStart[c + 1]; ++k)
-                    stepBlock<false, Plain>(f, k, p, pending);
+                    if (!evenDone || !evenDone[k]) stepBlock<false, Plain>(f, k, p, pending);
 #pragma omp barrier
             for (int c = first; c < team; c += step) {
                 const std::size_t s = chunkStart[c], evenEnd = chunkStart[c + 1] - lag;
                 const std::size_t e = chunkStart[c + 1];
                 for (std::size_t q0 = s; q0 < e; q0 += fusedBatch) {
                     const std::size_t q1 = std::min(e, q0 + fusedBatch);
-                    for (std::size_t q = q0; q < std::min(q1, evenEnd); ++q) stepBlock<false, Plain>(f, q, p, pending);
+                    for (std::size_t q = q0; q < std::min(q1, evenEnd); ++q)
+                        if (!evenDone || !evenDone[q]) stepBlock<false, Plain>(f, q, p, pending);
                     for (std::size_t q = std::max(q0, s + lag); q < q1; ++q)
                         if (!deferred[q - lag]) stepBlock<true, Plain>(f, q - lag, p, true);
                 }
@@ -373,6 +418,35 @@ private:
         }
     }
 
+    /// The slots a rank shares with one neighbour (HaloNeighbour, as slots of this buffer).
+    struct Halo {
+        int rank = 0;
+        std::vector<std::size_t> border, ghost;
+        std::vector<R> sendBuffer, recvBuffer;
+    };
+
+    /// The populations that cross to the neighbouring ranks, once per half-step. Before the odd
+    /// half-step (`beforeOdd`) the border nodes' even-step output goes into the neighbours' ghost
+    /// slots, which their odd step reads; after it, what their odd step wrote into the ghost slots
+    /// goes back into the border slots, which the next even step reads. Each slot is sent once.
+    void exchange(bool beforeOdd)
+    {
+        R* f = f_.data();
+        std::vector<comm::Transfer> transfers;
+        transfers.reserve(halo_.size());
+        for (Halo& h : halo_) {
+            const std::vector<std::size_t>& from = beforeOdd ? h.border : h.ghost;
+            const std::vector<std::size_t>& to = beforeOdd ? h.ghost : h.border;
+            for (std::size_t i = 0; i < from.size(); ++i) h.sendBuffer[i] = f[from[i]];
+            transfers.push_back({h.rank, h.sendBuffer.data(), from.size() * sizeof(R), h.recvBuffer.data(), to.size() * sizeof(R)});
+        }
+        comm::exchange(transfers);
+        for (Halo& h : halo_) {
+            const std::vector<std::size_t>& to = beforeOdd ? h.ghost : h.border;
+            for (std::size_t i = 0; i < to.size(); ++i) f[to[i]] = h.recvBuffer[i];
+        }
+    }
+
     std::size_t nodes_;
     std::size_t stride_;
     Parameters p_;
@@ -382,6 +456,9 @@ private:
     aa::Schedule<R> schedule_;          ///< chunks per thread, fused sweep's lag
     bool pending_ = false;              ///< links to close at the next gather (none before the first step or after setState)
     bool fuse_ = true;                  ///< take an even and an odd half-step in one sweep where the lattice allows
+    std::vector<Halo> halo_;            ///< the neighbouring ranks (none on one rank)
+    std::vector<std::uint8_t> evenFirst_;   ///< per block: its even-step output crosses to another rank
+    std::vector<std::size_t> borderBlocks_; ///< those blocks
 };
 
 } // namespace
