@@ -1,5 +1,7 @@
 # packfoam::core — the shared vocabulary: Packing, Dictionary, atomic files, JSON, logging, CLI,
-# voxel images (libtiff for TIFF stacks, private).
+# voxel images (libtiff for TIFF stacks, private), the permeability tensor (Eigen's eigensolver,
+# private).
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 add_library(packfoam_core
   src/AppArgs.cpp
   src/AtomicFile.cpp
@@ -10,6 +12,7 @@ add_library(packfoam_core
   src/Log.cpp
   src/Memory.cpp
   src/Packing.cpp
+  src/PermeabilityTensor.cpp
   src/PoreClusters.cpp
   src/PoreSpaceMeasures.cpp
   src/Voxeliser.cpp
@@ -22,5 +25,5 @@ add_library(packfoam::core ALIAS packfoam_core)
 target_include_directories(packfoam_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(packfoam_core
   PUBLIC nlohmann_json::nlohmann_json CLI11::CLI11
-  PRIVATE TIFF::TIFF packfoam_warnings)
+  PRIVATE TIFF::TIFF Eigen3::Eigen packfoam_warnings)
 target_compile_definitions(packfoam_core PUBLIC PACKFOAM_VERSION="${PROJECT_VERSION}")

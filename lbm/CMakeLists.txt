@@ -1,6 +1,6 @@
 # packfoam::lbm — voxelised packings on a D3Q19 lattice: collision operators, kernels,
-# bounce-back walls, body-force drive and Darcy permeability (and its tensor: Eigen's
-# eigensolver, private), the conduction solve (Eigen's conjugate gradients) for the formation
+# bounce-back walls, body-force drive and Darcy permeability (its tensor's columns; the tensor
+# itself is core's), the conduction solve (Eigen's conjugate gradients) for the formation
 # factor; app lbmPermeability.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 file(GLOB lbm_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)

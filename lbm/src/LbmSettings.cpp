@@ -56,7 +56,7 @@ void readFlow(const Dictionary& d, LbmSettings& s)
     // flowDirection: x | y | z | all; the axis of the mean flow; default z (the paper). all: the
     // permeability tensor, from three runs on one voxelisation, each driven along one axis with
     // the periodicity, density planes and wall cuts a run along that axis alone would have;
-    // column j of the tensor is the run along j (PermeabilityTensor.hpp). Not with -restart.
+    // column j of the tensor is the run along j (core/PermeabilityTensor.hpp). Not with -restart.
     const std::optional<int> direction = readEnum(d, "flowDirection", flowDirectionNames, std::make_optional(std::optional<int>(2)));
     s.allAxes = !direction;
     s.solver.flowAxis = direction.value_or(0);

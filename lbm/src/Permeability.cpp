@@ -130,7 +130,7 @@ PermeabilityResult solveGrid(const VoxelGrid& grid, const Packing* packing, cons
     solver.keepFields = settings.writeFields;
     r.lattice = solveLatticePermeability(geometry, solver);
     r.permeability = units.physPermeability(r.lattice.latticePermeability);
-    for (int a = 0; a < 3; ++a) // k_a,flow = nu U_a / F (Darcy's law as a tensor, PermeabilityTensor.hpp)
+    for (int a = 0; a < 3; ++a) // k_a,flow = nu U_a / F (Darcy's law as a tensor, core/PermeabilityTensor.hpp)
         r.tensorColumn[a] = units.physPermeability(nu * r.lattice.superficialVelocityVector[a] / r.lattice.pressureGradient);
     r.reynolds = r.lattice.superficialVelocity / r.connectedPorosity * d / nu;
     // After the flow, whose populations are released by now: the conduction solve's few doubles
@@ -298,16 +298,7 @@ void warnUnlessConverged(const PermeabilityResult& result, const std::optional<s
 /// The log lines of a tensor: its rows with the convention, the principal axes, the measures.
 void logTensor(const PermeabilityTensor& t)
 {
-    const auto vector = [](const std::array<double, 3>& v, int digits) {
-        return "(" + formatNumber(v[0], digits) + " " + formatNumber(v[1], digits) + " " + formatNumber(v[2], digits) + ")";
-    };
-    info("permeability tensor [m^2], " + std::string(tensorConvention) + ":");
-    for (int i = 0; i < 3; ++i) info("  " + std::string(axisNames.name(i)) + "  " + vector(t.k[i], 5));
-    for (int n = 0; n < 3; ++n)
-        info("principal value " + formatNumber(t.principal[n], 5) + " m^2 along " + vector(t.principalAxes[n], 4));
-    info("anisotropy " + (t.anisotropy ? formatNumber(*t.anisotropy, 4) : std::string("unbounded (no flow along the last principal axis)")) +
-         ", asymmetry " + formatNumber(t.asymmetry, 3) + "; permeability (the mean of the diagonal) " +
-         formatNumber(t.meanDiagonal, 5) + " m^2 (" + formatNumber(milliDarcy(t.meanDiagonal), 5) + " mD)");
+    for (const std::string& line : tensorLogLines(t)) info(line);
 }
 
 /// flowDirection all: the three runs, their fields (fields-x.vti, ...) and permeability.json;

@@ -93,26 +93,12 @@ Json permeabilityTensorJson(const PermeabilityTensorResult& r, const LbmSettings
     Json j = permeabilityJson(r.axes[0], alongX);
     const PermeabilityTensor& t = r.tensor;
     j["flowDirection"] = "all";
-    // `permeability` of a tensor run: the mean of its diagonal (a third of its trace), a scalar
-    // that does not depend on the axes' orientation.
-    j["permeability"] = t.meanDiagonal;
-    j["permeabilityMilliDarcy"] = milliDarcy(t.meanDiagonal);
+    // The tensor's keys, `permeability` the mean of its diagonal (core/PermeabilityTensor.hpp).
+    writeTensorKeys(j, t);
     j["converged"] = r.converged();
     j["interrupted"] = r.interrupted();
     j["percolating"] = r.percolating();
     j.erase("note");
-    Json tensor = Json::array(), values = Json::array(), axesOfPrincipal = Json::array();
-    for (int i = 0; i < 3; ++i) tensor.push_back({t.k[i][0], t.k[i][1], t.k[i][2]});
-    for (int n = 0; n < 3; ++n) {
-        values.push_back(t.principal[n]);
-        axesOfPrincipal.push_back({t.principalAxes[n][0], t.principalAxes[n][1], t.principalAxes[n][2]});
-    }
-    j["tensor"] = tensor;
-    j["tensorConvention"] = tensorConvention;
-    j["principal"] = {{"values", values}, {"axes", axesOfPrincipal}};
-    if (t.anisotropy) j["anisotropy"] = *t.anisotropy;
-    else j["anisotropy"] = nullptr;
-    j["asymmetry"] = t.asymmetry;
     // Each run's own measures: the keys of a single-axis run that belong to one run.
     static constexpr const char* perRun[] = {"permeability", "permeabilityMilliDarcy", "converged", "interrupted",
                                              "percolating", "note", "steps", "relativeChange", "Mach", "Re",

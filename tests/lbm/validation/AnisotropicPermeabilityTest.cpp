@@ -1,5 +1,5 @@
 // Validation of flowDirection all (the permeability tensor, lbm/src/Permeability.cpp and
-// PermeabilityTensor.cpp) on periodic lattices whose answer is known: the simple cubic array is
+// core/src/PermeabilityTensor.cpp) on periodic lattices whose answer is known: the simple cubic array is
 // isotropic (a multiple of the identity, by its cubic symmetry); two straight rectangular ducts,
 // one along x and one along y, give the duct flow rates of the exact series solution (White 2006,
 // Eq. 3-48) on their own diagonal entries; parallel slits inclined in the x-y plane carry no

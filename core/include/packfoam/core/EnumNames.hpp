@@ -69,4 +69,9 @@ E readEnum(const Dictionary& dict, std::string_view key, const EnumNames<E, N>& 
 /// The axes as dictionaries and JSON files name them (flowDirection x | y | z): 0, 1, 2.
 inline constexpr EnumNames<int, 3> axisNames{{{{0, "x"}, {1, "y"}, {2, "z"}}}};
 
+/// lbmDict's and poreMeshDict's `flowDirection`: an axis, or nullopt for `all` (the permeability
+/// tensor from one run along each axis, core/PermeabilityTensor.hpp).
+inline constexpr EnumNames<std::optional<int>, 4> flowDirectionNames{
+    {{{0, "x"}, {1, "y"}, {2, "z"}, {std::nullopt, "all"}}}};
+
 } // namespace packfoam

@@ -19,10 +19,6 @@ inline constexpr EnumNames<std::optional<WallInterpolation>, 3> boundaryNames{
     {{{WallInterpolation::Central, "cli"}, {WallInterpolation::Bouzidi, "bouzidi"}, {std::nullopt, "halfway"}}}};
 /// lbmDict `sides`: LbmSettings::wallSides.
 inline constexpr EnumNames<bool, 2> sidesNames{{{{true, "wall"}, {false, "periodic"}}}};
-/// lbmDict `flowDirection`: SolverSettings::flowAxis, or nullopt for `all` (LbmSettings::allAxes:
-/// the permeability tensor from one run along each axis).
-inline constexpr EnumNames<std::optional<int>, 4> flowDirectionNames{
-    {{{0, "x"}, {1, "y"}, {2, "z"}, {std::nullopt, "all"}}}};
 /// buffers sample | empty: whether the pressure drive's buffers continue the sample.
 inline constexpr EnumNames<bool, 2> bufferFillNames{{{{true, "sample"}, {false, "empty"}}}};
 

@@ -9,7 +9,7 @@
 #include "packfoam/core/Packing.hpp"
 #include "packfoam/lbm/Conduction.hpp"
 #include "packfoam/lbm/LbmSettings.hpp"
-#include "packfoam/lbm/PermeabilityTensor.hpp"
+#include "packfoam/core/PermeabilityTensor.hpp"
 #include "packfoam/lbm/Solver.hpp"
 
 #include <cstddef>

@@ -1,12 +1,12 @@
-// Tests of lbm/src/PermeabilityTensor.cpp: a tensor built from known principal values and axes
+// Tests of core/src/PermeabilityTensor.cpp: a tensor built from known principal values and axes
 // gives them back, the asymmetry of an unsymmetric one, the anisotropy and when it is unbounded.
-#include "packfoam/lbm/PermeabilityTensor.hpp"
+#include "packfoam/core/PermeabilityTensor.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-using namespace packfoam::lbm;
+using namespace packfoam;
 
 namespace {
 
@@ -70,4 +70,28 @@ TEST(PermeabilityTensor, AnisotropyIsUnboundedWhereADirectionHasNoFlow)
     const PermeabilityTensor none = permeabilityTensor(Matrix3{}, 1e-6);
     EXPECT_FALSE(none.anisotropy);
     EXPECT_EQ(none.asymmetry, 0);
+}
+
+TEST(PermeabilityTensor, ItsJsonKeysAreTheTensorItsConventionAndTheMeanOfTheDiagonal)
+{
+    const PermeabilityTensor t = permeabilityTensor(rotatedDiagonal({4e-10, 1e-10, 2e-10}, 0.3), 1e-6);
+    Json j;
+    writeTensorKeys(j, t);
+    EXPECT_DOUBLE_EQ(j["tensor"][0][1].get<double>(), t.k[0][1]);
+    EXPECT_DOUBLE_EQ(j["tensor"][1][0].get<double>(), t.k[1][0]);
+    EXPECT_EQ(j["tensorConvention"].get<std::string>(), std::string(tensorConvention));
+    EXPECT_DOUBLE_EQ(j["principal"]["values"][2].get<double>(), t.principal[2]);
+    EXPECT_DOUBLE_EQ(j["principal"]["axes"][0][1].get<double>(), t.principalAxes[0][1]);
+    EXPECT_NEAR(j["anisotropy"].get<double>(), 4, 1e-10);
+    EXPECT_NEAR(j["permeability"].get<double>(), 7e-10 / 3, 1e-22);
+    EXPECT_NEAR(j["permeabilityMilliDarcy"].get<double>(), 7e-10 / 3 / 9.869233e-16, 1e-6);
+    // Unbounded anisotropy is written as null, not a number.
+    Json slit;
+    writeTensorKeys(slit, permeabilityTensor({{{1, 0, 0}, {0, 1, 0}, {0, 0, 0}}}, 1e-6));
+    EXPECT_TRUE(slit["anisotropy"].is_null());
+    // The log states the convention and every row.
+    const auto lines = tensorLogLines(t);
+    ASSERT_GE(lines.size(), 5u);
+    EXPECT_NE(lines[0].find("column j is the run driven along axis j"), std::string::npos);
+    EXPECT_EQ(lines[1].rfind("  x  (", 0), 0u) << lines[1];
 }

@@ -2,16 +2,23 @@
 // U = -(K / mu) grad p (Bear 1972, Sec. 5.10), so the run driven by F along j gives column j,
 // k_ij = nu U_i / F_j. Its symmetric part's principal values and axes (Eigen's self-adjoint
 // eigensolver), their anisotropy, and how far the measured tensor is from symmetric (Stokes
-// flow gives K = K^T, Bear 1972, Sec. 5.10: what is left is the runs' own error).
+// flow gives K = K^T, Bear 1972, Sec. 5.10: what is left is the runs' own error). One mechanism
+// for every solver (lbmPermeability and foamPermeability with flowDirection all).
 #pragma once
+
+#include "packfoam/core/Json.hpp"
 
 #include <array>
 #include <optional>
+#include <string>
 #include <string_view>
+#include <vector>
 
-namespace packfoam::lbm {
+namespace packfoam {
 
 /// Stated beside every tensor that is written (permeability.json `tensorConvention`, the log).
+/// F_j is the driving force per unit mass along j: the kinematic mean pressure gradient
+/// (-dp/dx_j)/rho, or the body force that stands for it in a periodic cell.
 inline constexpr std::string_view tensorConvention =
     "tensor[i][j] = k_ij [m^2]: column j is the run driven along axis j (x, y, z), row i the component i "
     "of its superficial velocity; k_ij = nu <u_i> / F_j";
@@ -38,4 +45,13 @@ struct PermeabilityTensor {
 /// asymmetry raises it where it is larger.
 PermeabilityTensor permeabilityTensor(const Matrix3& k, double floor);
 
-} // namespace packfoam::lbm
+/// Writes a tensor's keys into a permeability.json: `tensor` (rows), `tensorConvention`,
+/// `principal` {values, axes}, `anisotropy` (null when unbounded), `asymmetry`, and
+/// `permeability` / `permeabilityMilliDarcy` as the mean of the diagonal (a third of the trace,
+/// a scalar that does not depend on the axes' orientation).
+void writeTensorKeys(Json& j, const PermeabilityTensor& t);
+
+/// The log lines of a tensor: its rows with the convention, the principal axes, the measures.
+std::vector<std::string> tensorLogLines(const PermeabilityTensor& t);
+
+} // namespace packfoam
