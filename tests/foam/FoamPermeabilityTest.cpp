@@ -1,7 +1,9 @@
 // Tests utilities/src/FoamPermeability.cpp without OpenFOAM: reading function-object output
 // (restarts merged), the flow-rate steadiness test, Darcy's law with units, the GCI, and the
-// connected porosity carried over from poreMesh's case.json.
+// connected porosity carried over from poreMesh's case.json; the tensor of a flowDirection all
+// case from its three runs.
 #include "packfoam/core/AtomicFile.hpp"
+#include "packfoam/core/EnumNames.hpp"
 #include "packfoam/core/Error.hpp"
 #include "packfoam/core/Json.hpp"
 #include "packfoam/foam/FoamPermeability.hpp"
@@ -268,4 +270,115 @@ TEST(FlowRateVerdict, AcceptsASettledFlowRateAndRejectsOneCrossingItsWindowMean)
     const FlowRateVerdict b = judgeFlowRate(swinging, 100, 1e-6);
     EXPECT_FALSE(b.steady) << b.change << " " << b.remaining;
     EXPECT_GT(b.change, b.allowedChange);
+}
+
+namespace {
+
+/// A constant series of `iterations` values `q` in postProcessing/<name>/0/surfaceFieldValue.dat.
+void writeConstant(const fs::path& caseDir, const std::string& name, int iterations, double q)
+{
+    std::ostringstream o;
+    o.precision(15);
+    o << "# Time\tsum(phi)\n";
+    for (int n = 1; n <= iterations; ++n) o << n << '\t' << q << '\n';
+    writeTextFile(caseDir / "postProcessing" / name / "0" / "surfaceFieldValue.dat", o.str());
+}
+
+/// What poreMesh (flowDirection all) and three simpleFoam runs would leave: cases x, y, z of a
+/// periodic box `length` (mesh units, lengthScale 1e-3, nu 2, body force G = 0.5), where the run
+/// along j has the flow rates Q_i = k_ij G A_i / nu of the tensor `k` [mesh units] through the
+/// outlet (i = j) and the High side patches.
+fs::path fakeTensorCase(const std::string& name, const std::array<std::array<double, 3>, 3>& k, const std::array<double, 3>& length,
+                        bool sideFlowRates = true)
+{
+    const fs::path dir = freshDir(name);
+    const double nu = 2, g = 0.5, volume = length[0] * length[1] * length[2];
+    Json top;
+    top["flowDirection"] = "all";
+    writeJson(dir / "postProcessing" / "poreMesh" / "case.json", top);
+    for (int j = 0; j < 3; ++j) {
+        const fs::path c = dir / std::string(axisNames.name(j));
+        Json info;
+        info["lengthScale"] = 1e-3;
+        info["flowDirection"] = std::string(axisNames.name(j));
+        info["sides"] = "cyclic";
+        info["drive"] = "bodyForce";
+        info["bodyForce"] = g;
+        info["flowLength"] = length[static_cast<std::size_t>(j)];
+        info["crossSection"] = volume / length[static_cast<std::size_t>(j)];
+        info["meshBoxVolume"] = volume;
+        info["boxLength"] = {length[0], length[1], length[2]};
+        info["porosity"] = 0.8;
+        info["background"] = 10;
+        info["surfaceLevel"] = {0, 0};
+        info["contacts"] = "raw";
+        info["contactFactor"] = 1.0;
+        writeJson(c / "postProcessing" / "poreMesh" / "case.json", info);
+        writeTextFile(c / "constant" / "transportProperties", "transportModel Newtonian;\nnu 2;\n");
+        for (int i = 0; i < 3; ++i) {
+            const double q = k[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] * g * volume / length[static_cast<std::size_t>(i)] / nu;
+            if (i == j) writeConstant(c, "flowRate", 500, q);
+            else if (sideFlowRates) writeConstant(c, "side" + std::string(axisNames.name(i)) + "FlowRate", 500, q);
+        }
+    }
+    return dir;
+}
+
+} // namespace
+
+TEST(FoamPermeabilityTensor, ColumnJIsTheRunAlongJWithItsTransverseFlux)
+{
+    // An orthorhombic tensor turned by 0.2 rad about z, slightly unsymmetric (the runs' error).
+    const double c = std::cos(0.2), s = std::sin(0.2), kx = 0.02, ky = 0.01, kz = 0.005;
+    std::array<std::array<double, 3>, 3> k{{{c * c * kx + s * s * ky, c * s * (kx - ky) + 1e-6, 0},
+                                            {c * s * (kx - ky), s * s * kx + c * c * ky, 0},
+                                            {0, 0, kz}}};
+    const fs::path dir = fakeTensorCase("tensor", k, {0.7, 0.8, 1.0});
+    const Json j = computeFoamPermeability(dir, -1); // the tensor of a flowDirection all case
+    EXPECT_EQ(j["flowDirection"], "all");
+    EXPECT_EQ(j["method"], "openfoam-simpleFoam");
+    for (int r = 0; r < 3; ++r)
+        for (int col = 0; col < 3; ++col)
+            EXPECT_NEAR(j["tensor"][r][col].get<double>(), k[r][col] * 1e-6, 1e-12 * kx * 1e-6) << r << col;
+    // Principal values and anisotropy from the one mechanism both solvers use.
+    EXPECT_NEAR(j["principal"]["values"][0].get<double>(), kx * 1e-6, 1e-4 * kx * 1e-6);
+    EXPECT_NEAR(j["principal"]["values"][2].get<double>(), kz * 1e-6, 1e-9 * kz * 1e-6);
+    EXPECT_NEAR(std::abs(j["principal"]["axes"][0][0].get<double>()), c, 1e-3);
+    EXPECT_NEAR(j["anisotropy"].get<double>(), kx / kz, 1e-3 * kx / kz);
+    EXPECT_NEAR(j["asymmetry"].get<double>(), 1e-6 / k[0][0], 1e-9);
+    EXPECT_NE(j["tensorConvention"].get<std::string>().find("column j is the run driven along axis j"), std::string::npos);
+    // permeability: the mean of the diagonal, with its millidarcy; each axis's own summary.
+    EXPECT_NEAR(j["permeability"].get<double>(), (k[0][0] + k[1][1] + k[2][2]) / 3 * 1e-6, 1e-12 * 1e-6);
+    EXPECT_NEAR(j["permeabilityMilliDarcy"].get<double>(), j["permeability"].get<double>() / 9.869233e-16,
+                1e-6 * j["permeabilityMilliDarcy"].get<double>());
+    for (const char* axis : {"x", "y", "z"}) {
+        const Json& run = j["axes"][axis];
+        EXPECT_EQ(run["case"], axis);
+        EXPECT_TRUE(run["converged"].get<bool>()) << axis;
+        EXPECT_EQ(run["permeabilityColumn"].size(), 3u);
+    }
+    EXPECT_NEAR(j["axes"]["z"]["permeability"].get<double>(), kz * 1e-6, 1e-12 * kz * 1e-6);
+    EXPECT_EQ(j["iterations"].get<long>(), 1500);
+    // The file, and each axis's own permeability.json beside it.
+    EXPECT_EQ(readJson(dir / "postProcessing" / "foamPermeability" / "permeability.json")["tensor"], j["tensor"]);
+    EXPECT_EQ(readJson(dir / "y" / "postProcessing" / "foamPermeability" / "permeability.json")["flowDirection"], "y");
+    fs::remove_all(dir);
+}
+
+TEST(FoamPermeabilityTensor, ACaseWithoutSideFlowRatesOrNotWrittenForAllAxesSaysWhatToRerun)
+{
+    const std::array<std::array<double, 3>, 3> k{{{1e-2, 0, 0}, {0, 1e-2, 0}, {0, 0, 5e-3}}};
+    const fs::path dir = fakeTensorCase("tensor-nosides", k, {1, 1, 1}, false);
+    try {
+        computeFoamPermeabilityTensor(dir, {-1, -1, -1});
+        ADD_FAILURE() << "no error";
+    } catch (const IoError& e) {
+        EXPECT_NE(std::string(e.what()).find("no side flow rates"), std::string::npos) << e.what();
+    }
+    const fs::path single = fakeCase("tensor-single", 500, "bodyForce");
+    EXPECT_THROW(computeFoamPermeabilityTensor(single, {-1, -1, -1}), IoError);
+    // A single-axis case without cyclic sides has no column.
+    EXPECT_FALSE(computeFoamPermeability(single, 1.0).contains("permeabilityColumn"));
+    fs::remove_all(dir);
+    fs::remove_all(single);
 }

@@ -306,6 +306,36 @@ TEST(PermeabilityReport, ATensorRunShowsItsTensorPrincipalValuesAndAnisotropy)
     EXPECT_DOUBLE_EQ(report["cases"][1]["principal"][0].get<double>(), 3.01e-9);
 }
 
+TEST(PermeabilityReport, TheOpenFoamTensorIsShownBesideTheLbms)
+{
+    TempDir t;
+    Json j;
+    j["method"] = "lbm";
+    j["collision"] = "TRT";
+    j["flowDirection"] = "all";
+    j["permeability"] = 2e-9;
+    j["converged"] = true;
+    j["resolution"] = 32;
+    j["tensor"] = {{2e-9, 0, 0}, {0, 2e-9, 0}, {0, 0, 1e-9}};
+    j["anisotropy"] = 2.0;
+    writeJson(t.path() / "lbm" / "postProcessing" / "lbmPermeability" / "permeability.json", j);
+    j["method"] = "openfoam-simpleFoam";
+    j.erase("collision");
+    j["background"] = 20;
+    j["tensor"] = {{2.04e-9, 1e-12, 0}, {0, 2.04e-9, 0}, {0, 0, 1.02e-9}};
+    writeJson(t.path() / "foam" / "postProcessing" / "foamPermeability" / "permeability.json", j);
+    writeTextFile(t.path() / "system" / "reportDict",
+                  "results ( \"lbm/postProcessing/lbmPermeability/permeability.json\"\n"
+                  "  \"foam/postProcessing/foamPermeability/permeability.json\" );\nplots false;\n");
+    const ReportSettings s = readReportSettings(Dictionary::readFile(t.path() / "system" / "reportDict"), t.path());
+    writePermeabilityReport(s);
+    const std::string md = readTextFile(s.outputDir / "report.md");
+    EXPECT_NE(md.find("### The tensors side by side"), std::string::npos) << md;
+    // Each component against the first run's, over its largest diagonal entry: +2 % on x.
+    EXPECT_NE(md.find("| k_xx | 2e-09 | 2.04e-09 (+2 %) |"), std::string::npos) << md;
+    EXPECT_NE(md.find("| k_xy | 0 | 1e-12 (+0.05 %) |"), std::string::npos) << md;
+}
+
 TEST(PermeabilityReport, FormationFactorIsShownWhereARunHasOne)
 {
     TempDir t;

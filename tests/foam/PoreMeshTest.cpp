@@ -375,3 +375,95 @@ TEST(PoreMeshCase, MeshingOrExportingACaseNotWrittenByPoreMeshSaysSo)
     EXPECT_NE(message([&] { exportMesh(dir, "gmsh"); }).find("fluent, star, vtk or ensight"), std::string::npos);
     fs::remove_all(dir);
 }
+
+namespace {
+
+/// The message of the error `f` throws ("no error" when it throws none).
+std::string errorOf(const std::function<void()>& f)
+{
+    try {
+        f();
+    } catch (const Error& e) {
+        return std::string(e.what());
+    }
+    return std::string("no error");
+}
+
+/// A case folder with constant/packing.csv and system/poreMeshDict, for the poreMesh app.
+fs::path appCase(const std::string& name, const Packing& packing, const std::string& poreMeshDict)
+{
+    const fs::path dir = freshDir(name);
+    writePackingCsv(dir / "constant" / "packing.csv", packing);
+    writeTextFile(dir / "system" / "poreMeshDict", poreMeshDict);
+    return dir;
+}
+
+} // namespace
+
+TEST(PoreMeshSettings, FlowDirectionAllIsAPeriodicCellWithCyclicSidesAndABodyForce)
+{
+    const auto s = readPoreMeshSettings(dict("flowDirection all;"));
+    EXPECT_TRUE(s.allAxes);
+    EXPECT_EQ(s.sides, Sides::cyclic);
+    EXPECT_EQ(s.drive, Drive::bodyForce);
+    const auto along = s.alongAxis(1);
+    EXPECT_FALSE(along.allAxes);
+    EXPECT_EQ(along.flowAxis, 1);
+    EXPECT_EQ(along.sides, Sides::cyclic);
+    // What cannot carry a transverse flux is refused at its own entry, with the reason and the fix.
+    const auto message = [](const std::string& text) { return errorOf([&] { readPoreMeshSettings(dict(text)); }); };
+    EXPECT_THAT(message("flowDirection all;\nsides wall;"), HasSubstr("poreMeshDict:2: sides wall cannot carry flowDirection all"));
+    EXPECT_THAT(message("flowDirection all;\nsides symmetry;"), HasSubstr("transverse flux"));
+    EXPECT_THAT(message("flowDirection all;\ndrive pressure;"), HasSubstr("drive pressure cannot carry flowDirection all"));
+    EXPECT_THAT(message("flowDirection all;\nbuffer 0.2;"), HasSubstr("Use buffer 0"));
+    EXPECT_THAT(message("flowDirection diagonal;"), HasSubstr("all"));
+}
+
+TEST(PoreMeshCase, FlowDirectionAllOnAWalledPackingIsRefusedNamingTheWalledAxes)
+{
+    Packing p = simpleCubic(0.216, true);
+    p.box.periodic = {true, false, true};
+    const fs::path dir = appCase("poremesh-all-walled", p, "flowDirection all;\nbackground 8;\n");
+    PoreMeshOptions options;
+    options.caseOptions.caseDir = dir;
+    const std::string message = errorOf([&] { poreMesh(options); });
+    EXPECT_THAT(message, HasSubstr("poreMeshDict:1: flowDirection all needs a packing periodic along x, y and z"));
+    EXPECT_THAT(message, HasSubstr("walled along y;"));
+    EXPECT_FALSE(fs::exists(dir / "x")) << "nothing is written for a refused case";
+    fs::remove_all(dir);
+}
+
+TEST(PoreMeshCase, FlowDirectionAllWritesOneWholeCasePerDrivenAxis)
+{
+    Packing p = simpleCubic(0.216, true);
+    p.box.length.z = 1.4e-3;
+    p.spheres[0].centre.z = 0.7e-3;
+    const fs::path dir = appCase("poremesh-all", p, "flowDirection all; background 10; sphereRefinement 2;");
+    PoreMeshOptions options;
+    options.caseOptions.caseDir = dir;
+    poreMesh(options);
+    const Json top = readJson(dir / "postProcessing" / "poreMesh" / "case.json");
+    EXPECT_EQ(top["flowDirection"], "all");
+    EXPECT_TRUE(foam::isAllAxesCase(dir));
+    for (int a = 0; a < 3; ++a) {
+        const std::string axis(axisNames.name(a));
+        EXPECT_EQ(top["axisCases"][axis], axis);
+        const fs::path c = dir / axis;
+        const Json info = readJson(c / "postProcessing" / "poreMesh" / "case.json");
+        EXPECT_EQ(info["flowDirection"], axis);
+        EXPECT_EQ(info["sides"], "cyclic");
+        EXPECT_EQ(info["drive"], "bodyForce");
+        // The same box and background mesh in every case: only the driven axis differs.
+        EXPECT_EQ(info["backgroundCells"], (Json{7, 7, 10}));
+        EXPECT_THAT(readTextFile(c / "constant" / "fvOptions"),
+                    HasSubstr(a == 0 ? "U           ((1 0 0) 0)" : a == 1 ? "U           ((0 1 0) 0)" : "U           ((0 0 1) 0)"));
+        // The transverse flux is measured on the High patch of each cyclic side pair.
+        const std::string sides = readTextFile(c / "system" / "sideFlowRates");
+        for (int i = 0; i < 3; ++i) {
+            const std::string patch = "side" + std::string(axisNames.name(i)) + "High";
+            if (i == a) EXPECT_THAT(sides, ::testing::Not(HasSubstr(patch)));
+            else EXPECT_THAT(sides, HasSubstr("name            " + patch + ";"));
+        }
+    }
+    fs::remove_all(dir);
+}

@@ -160,6 +160,19 @@ std::string packingFaces(const CaseGeometry& g, const PoreMeshSettings& s)
     return o.str();
 }
 
+std::string sideFlowRateName(int axis) { return "side" + axisName(axis) + "FlowRate"; }
+
+std::string sideFlowRates(const PoreMeshSettings& s)
+{
+    std::ostringstream o;
+    o << "// Included by system/controlDict's functions (#includeIfPresent): the volumetric flow rate\n"
+      << "// through the High patch of each cyclic side pair (outward normal +axis), every iteration:\n"
+      << "// the transverse flux of a run, the off-diagonal terms of the permeability tensor.\n";
+    for (int axis : sideAxes(s.flowAxis))
+        o << sideFlowRateName(axis) << "\n{\n    $flowRate;\n    name            side" << axisName(axis) << "High;\n}\n\n";
+    return o.str();
+}
+
 std::string fvOptions(const CaseGeometry& g, const PoreMeshSettings& s)
 {
     Vec3 force;

@@ -28,6 +28,15 @@ std::string poreMeshParameters(const CaseGeometry& g, const PoreMeshSettings& s)
 std::string driveSettings(const CaseGeometry& g, const PoreMeshSettings& s);
 /// system/packingFaces: the pressure planes just inside the packing's faces (buffers).
 std::string packingFaces(const CaseGeometry& g, const PoreMeshSettings& s);
+/// system/sideFlowRates (sides cyclic): the flow rate through each side axis's High patch
+/// (function objects side<axis>FlowRate), the transverse flux of the tensor's off-diagonal terms.
+std::string sideFlowRates(const PoreMeshSettings& s);
+/// The function objects a simpleFoam run writes under postProcessing/ (removed before a rerun).
+inline constexpr std::initializer_list<const char*> runOutputs = {
+    "flowRate", "inletPressure", "outletPressure", "packingInletPressure", "packingOutletPressure", "residuals",
+    "steadyFlowRate", "sidexFlowRate", "sideyFlowRate", "sidezFlowRate"};
+/// The function object of the flow rate through the cyclic side normal to `axis`.
+std::string sideFlowRateName(int axis);
 /// constant/fvOptions: the uniform body force of drive bodyForce.
 std::string fvOptions(const CaseGeometry& g, const PoreMeshSettings& s);
 /// system/decomposeParDict: method simple, `ranks` slabs along the first axis across the flow.

@@ -9,6 +9,7 @@
 #include "packfoam/core/Error.hpp"
 #include "packfoam/core/Log.hpp"
 #include "packfoam/core/Numbers.hpp"
+#include "packfoam/core/PermeabilityTensor.hpp"
 #include "packfoam/foam/FoamRunner.hpp"
 #include "packfoam/foam/PoreMesh.hpp"
 
@@ -297,11 +298,110 @@ void addPoreClusters(Json& j, const Json& caseInfo)
     j["percolatingClusters"] = pores->at("percolatingClusters");
 }
 
+/// Column j of the permeability tensor [mesh units] for a run along j with cyclic sides:
+/// k_ij = nu (Q_i / A_i) / G_j, Q_i the flow rate through the High patch of side i (its outward
+/// normal +i), A_i the box's cross-section normal to i, G_j the mean kinematic pressure gradient.
+/// Q_i / A_i is the transverse superficial velocity <u_i> of the periodic cell (the flux through
+/// every plane normal to i is the same in a steady incompressible flow). Empty for other sides,
+/// and for cases written before the side flow rates.
+std::optional<std::array<double, 3>> permeabilityColumn(const fs::path& caseDir, const Json& caseInfo, const fs::path& caseJson,
+                                                        double nu, double kMesh, double gradient)
+{
+    if (!caseInfo.contains("sides") || !caseInfo.contains("boxLength") ||
+        caseJsonEnum(caseInfo, "sides", sidesNames, caseJson) != Sides::cyclic)
+        return std::nullopt;
+    const int flow = caseJsonEnum(caseInfo, "flowDirection", axisNames, caseJson);
+    const double volume = caseInfo.at("meshBoxVolume");
+    std::array<double, 3> column{};
+    column[static_cast<std::size_t>(flow)] = kMesh;
+    for (int axis : detail::sideAxes(flow)) {
+        if (!fs::is_directory(caseDir / "postProcessing" / detail::sideFlowRateName(axis))) return std::nullopt;
+        const double q = readSeries(caseDir, detail::sideFlowRateName(axis), "surfaceFieldValue.dat", "sum(phi)", 1).last();
+        const double area = volume / caseInfo.at("boxLength")[static_cast<std::size_t>(axis)].get<double>();
+        column[static_cast<std::size_t>(axis)] = nu * q / (area * gradient);
+    }
+    return column;
+}
+
 } // namespace
+
+bool isAllAxesCase(const fs::path& caseDir)
+{
+    const fs::path caseJson = caseDir / "postProcessing" / "poreMesh" / "case.json";
+    return fs::is_regular_file(caseJson) && readJson(caseJson).value("flowDirection", std::string()) == "all";
+}
+
+fs::path axisCase(const fs::path& caseDir, int axis) { return caseDir / std::string(axisNames.name(axis)); }
+
+namespace {
+
+/// The keys of an axis's permeability.json that belong to its own run (the tensor's `axes`).
+constexpr const char* perAxisKeys[] = {"permeability", "permeabilityMilliDarcy", "permeabilityColumn", "converged", "wallTime",
+                                       "cells", "iterations", "permeabilityPerLengthScale2", "flowRate",
+                                       "flowRateRelativeChange", "flowRateRemainingChange", "pResidual"};
+
+/// The relative level below which a principal value counts as zero: the flow-rate judge's
+/// allowed remaining change (judgeFlowRate), the accuracy each column is converged to.
+constexpr double tensorFloor = 1e-3;
+
+} // namespace
+
+Json computeFoamPermeabilityTensor(const fs::path& caseDir, const std::array<double, 3>& wallTimes)
+{
+    const fs::path caseJson = caseDir / "postProcessing" / "poreMesh" / "case.json";
+    if (!isAllAxesCase(caseDir))
+        throw IoError(caseDir.string() + " is not a flowDirection all case (" + caseJson.string() +
+                      "); write it with poreMesh and flowDirection all in poreMeshDict.");
+    Matrix3 k{};
+    std::array<Json, 3> runs;
+    for (int a = 0; a < 3; ++a) {
+        const fs::path dir = axisCase(caseDir, a);
+        runs[static_cast<std::size_t>(a)] = computeFoamPermeability(dir, wallTimes[static_cast<std::size_t>(a)]);
+        const Json& run = runs[static_cast<std::size_t>(a)];
+        if (!run.contains("permeabilityColumn"))
+            throw IoError((dir / "postProcessing").string() + " has no side flow rates (sidexFlowRate, ...): the case "
+                          "was written before them or without cyclic sides; write it again with poreMesh (flowDirection "
+                          "all) and rerun foamPermeability -run.");
+        for (int i = 0; i < 3; ++i) k[static_cast<std::size_t>(i)][static_cast<std::size_t>(a)] = run["permeabilityColumn"][static_cast<std::size_t>(i)];
+    }
+    const PermeabilityTensor t = permeabilityTensor(k, tensorFloor);
+
+    // The keys the runs share, from the run along x; what is each run's own goes under `axes`.
+    Json j = runs[0];
+    for (const char* key : {"permeabilityColumn", "permeabilityPerLengthScale2", "flowRate", "flowRateRelativeChange",
+                            "flowRateRemainingChange", "pResidual"})
+        j.erase(key); // the rest is overwritten in place below
+    j["flowDirection"] = "all";
+    writeTensorKeys(j, t);
+    bool converged = true;
+    double wall = 0;
+    long iterations = 0;
+    Json axes = Json::object();
+    for (int a = 0; a < 3; ++a) {
+        const Json& run = runs[static_cast<std::size_t>(a)];
+        converged = converged && run.at("converged").get<bool>();
+        wall += run.at("wallTime").get<double>();
+        iterations += run.at("iterations").get<long>();
+        Json entry;
+        entry["case"] = std::string(axisNames.name(a));
+        for (const char* key : perAxisKeys)
+            if (run.contains(key)) entry[key] = run[key];
+        axes[std::string(axisNames.name(a))] = entry;
+    }
+    j["converged"] = converged;
+    j["wallTime"] = wall;
+    j["iterations"] = iterations; // of the three runs together
+    j["cells"] = runs[0].at("cells");
+    j["axes"] = axes;
+    writeJson(caseDir / "postProcessing" / "foamPermeability" / "permeability.json", j);
+    return j;
+}
 
 Json computeFoamPermeability(const fs::path& caseDir, double wallTime)
 {
     const fs::path caseJson = caseDir / "postProcessing" / "poreMesh" / "case.json";
+    if (isAllAxesCase(caseDir))
+        return computeFoamPermeabilityTensor(caseDir, {-1, -1, -1}); // each run's wall time from its log
     requireMeshedCase(caseDir, caseJson);
     const Json info_ = readJson(caseJson);
     const Dictionary transport = Dictionary::readFile(caseDir / "constant" / "transportProperties");
@@ -357,6 +457,11 @@ Json computeFoamPermeability(const fs::path& caseDir, double wallTime)
     j["contacts"] = info_.at("contacts");
     j["contactFactor"] = info_.at("contactFactor");
     j["layers"] = info_.value("layers", 0); // cases written before the key: none
+    j["flowDirection"] = info_.at("flowDirection");
+    if (info_.contains("sides")) j["sides"] = info_.at("sides");
+    if (const auto column = permeabilityColumn(caseDir, info_, caseJson, nu, kMesh, drive.pressureGradient))
+        j["permeabilityColumn"] = {(*column)[0] * lengthScale * lengthScale, (*column)[1] * lengthScale * lengthScale,
+                                   (*column)[2] * lengthScale * lengthScale};
     writeJson(caseDir / "postProcessing" / "foamPermeability" / "permeability.json", j);
     return j;
 }
@@ -397,8 +502,7 @@ double runSimpleFoam(const fs::path& caseDir, int ranks)
         throw IoError("no mesh in " + (caseDir / "constant" / "polyMesh").string() + "; run poreMesh -run -case " +
                       caseDir.string() + " first.");
     // A fresh run: earlier iterations and their function-object output would mix in.
-    detail::removeRunOutput(caseDir, {"flowRate", "inletPressure", "outletPressure", "packingInletPressure",
-                                      "packingOutletPressure", "residuals", "steadyFlowRate"});
+    detail::removeRunOutput(caseDir, detail::runOutputs);
     fs::remove(caseDir / "system" / "continueRun");
     if (!fs::is_directory(caseDir / "0")) fs::copy(caseDir / "0.orig", caseDir / "0", fs::copy_options::recursive);
 
@@ -434,6 +538,30 @@ double runSimpleFoam(const fs::path& caseDir, int ranks)
 void foamPermeability(const FoamPermeabilityOptions& options)
 {
     const fs::path caseDir = options.caseOptions.caseDir;
+    if (isAllAxesCase(caseDir)) {
+        std::array<double, 3> walls{-1, -1, -1};
+        for (int a = 0; a < 3; ++a) {
+            const fs::path dir = axisCase(caseDir, a);
+            if (options.run) {
+                info("foamPermeability: the run driven along " + std::string(axisNames.name(a)) + " in " + dir.string());
+                walls[static_cast<std::size_t>(a)] = runSimpleFoam(dir, options.parallel);
+            }
+        }
+        const Json j = computeFoamPermeabilityTensor(caseDir, walls);
+        for (int a = 0; a < 3; ++a) {
+            const Json& run = j["axes"][std::string(axisNames.name(a))];
+            info("foamPermeability: along " + std::string(axisNames.name(a)) + ": k = " +
+                 formatNumber(run["permeability"].get<double>(), 6) + " m^2, " + std::to_string(run["cells"].get<long>()) +
+                 " cells, " + std::to_string(run["iterations"].get<long>()) + " iterations, converged " +
+                 (run["converged"].get<bool>() ? "yes" : "no"));
+        }
+        std::array<std::array<double, 3>, 3> k{};
+        for (int i = 0; i < 3; ++i)
+            for (int c = 0; c < 3; ++c) k[static_cast<std::size_t>(i)][static_cast<std::size_t>(c)] = j["tensor"][static_cast<std::size_t>(i)][static_cast<std::size_t>(c)];
+        for (const std::string& line : tensorLogLines(permeabilityTensor(k, tensorFloor))) info(line);
+        info("foamPermeability: wrote " + (caseDir / "postProcessing" / "foamPermeability" / "permeability.json").string());
+        return;
+    }
     double wall = -1;
     if (options.run) wall = runSimpleFoam(caseDir, options.parallel);
     const Json j = computeFoamPermeability(caseDir, wall);

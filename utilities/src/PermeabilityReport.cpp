@@ -74,7 +74,8 @@ ReportTensor tensorFromJson(const Json& j, const fs::path& file)
     };
     if (!k.is_array() || k.size() != 3 || !std::all_of(k.begin(), k.end(), isTriple))
         throw InputError(file.string() + ": tensor is " + k.dump().substr(0, 80) +
-                         ", not 3 rows of 3 numbers [m^2]; rewrite the file with lbmPermeability (flowDirection all).");
+                         ", not 3 rows of 3 numbers [m^2]; rewrite the file with lbmPermeability or foamPermeability "
+                         "(flowDirection all).");
     ReportTensor t;
     for (int i = 0; i < 3; ++i)
         for (int c = 0; c < 3; ++c) t.k[i][c] = k[i][c].get<double>();

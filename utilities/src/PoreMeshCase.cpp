@@ -124,8 +124,8 @@ Packing packingInMeshUnits(const Packing& packing, const PoreMeshSettings& s, do
 /// solver's output.
 void removeEarlierResults(const fs::path& caseDir)
 {
-    detail::removeRunOutput(caseDir, {"flowRate", "inletPressure", "outletPressure", "packingInletPressure",
-                                      "packingOutletPressure", "residuals", "foamPermeability"});
+    detail::removeRunOutput(caseDir, detail::runOutputs);
+    fs::remove_all(caseDir / "postProcessing" / "foamPermeability");
     fs::remove_all(caseDir / "constant" / "polyMesh");
 }
 
@@ -163,6 +163,7 @@ void writeDictionaries(const fs::path& caseDir, const CaseGeometry& g, const Por
     writeTextFile(caseDir / "system" / "driveSettings", detail::driveSettings(g, s));
     writeTextFile(caseDir / "system" / "decomposeParDict", detail::decomposeParDict(std::max(ranks, 2), s.flowAxis));
     writeOrRemove(caseDir / "system" / "packingFaces", s.buffer > 0, [&] { return detail::packingFaces(g, s); });
+    writeOrRemove(caseDir / "system" / "sideFlowRates", s.sides == Sides::cyclic, [&] { return detail::sideFlowRates(s); });
     writeOrRemove(caseDir / "constant" / "fvOptions", g.drive == Drive::bodyForce, [&] { return detail::fvOptions(g, s); });
 }
 
@@ -182,6 +183,7 @@ Json caseJson(const CaseGeometry& g, const PoreSpace& pores, const PoreMeshSetti
     j["flowLength"] = g.flowLength;
     j["crossSection"] = g.crossSection;
     j["meshBoxVolume"] = meshBoxVolume;
+    j["boxLength"] = {g.upper.x - g.lower.x, g.upper.y - g.lower.y, g.upper.z - g.lower.z};
     j["porosity"] = g.porosity;
     // The fluid of the voxelised solid, buffers added: what the mesh should hold (pockets included).
     j["voxelPorosity"] = 1 - (1 - pores.porosity) * solidBoxVolume / meshBoxVolume;

@@ -91,13 +91,48 @@ void PoreMeshSettings::fail(std::string_view key, std::string_view message) cons
     throw InputError(where(key) + ": " + std::string(key) + " " + std::string(message));
 }
 
+PoreMeshSettings PoreMeshSettings::alongAxis(int axis) const
+{
+    PoreMeshSettings s = *this;
+    s.allAxes = false;
+    s.flowAxis = axis;
+    return s;
+}
+
+namespace {
+
+/// flowDirection all: the off-diagonal terms are the transverse flux of a run, which only a
+/// periodic cell lets through (cyclic sides) and measures against the mean gradient of a body
+/// force; what cannot carry it is refused at its own entry.
+void readAllAxes(const Dictionary& dict, PoreMeshSettings& s)
+{
+    const std::string why = " cannot carry flowDirection all: the tensor's off-diagonal terms are the transverse "
+                            "flux of each run, which needs a cell periodic along x, y and z (sides cyclic, drive "
+                            "bodyForce, buffer 0). ";
+    if (dict.found("sides") && s.sides != Sides::cyclic)
+        dict.fail("sides", std::string(sidesNames.name(s.sides)) + why +
+                               "Use sides cyclic (or leave it out), or one flowDirection x, y or z per run.");
+    s.sides = Sides::cyclic;
+    if (s.drive && *s.drive != Drive::bodyForce)
+        dict.fail("drive", std::string(driveNames.name(*s.drive)) + why +
+                               "Use drive bodyForce (or leave it out), or one flowDirection x, y or z per run.");
+    s.drive = Drive::bodyForce;
+    if (s.buffer > 0)
+        dict.fail("buffer", formatNumber(s.buffer) + why + "Use buffer 0 (or leave it out).");
+}
+
+} // namespace
+
 PoreMeshSettings readPoreMeshSettings(const Dictionary& dict)
 {
     PoreMeshSettings s;
     s.source = dict.source();
     for (std::string_view key : poreMeshKeys)
         if (dict.found(key)) s.places.emplace(key, dict.where(key));
-    s.flowAxis = readEnum(dict, "flowDirection", axisNames, 2);
+    const std::optional<int> direction =
+        readEnum(dict, "flowDirection", flowDirectionNames, std::make_optional(std::optional<int>(2)));
+    s.allAxes = !direction;
+    s.flowAxis = direction.value_or(2);
     s.sides = readEnum(dict, "sides", sidesNames, Sides::wall);
     if (dict.found("drive")) s.drive = readEnum(dict, "drive", driveNames);
     s.background = static_cast<int>(dict.getIntOr("background", 32, Range::closed(4, 1000)));
@@ -112,6 +147,7 @@ PoreMeshSettings readPoreMeshSettings(const Dictionary& dict)
     s.flowRateWindow = static_cast<int>(dict.getIntOr("flowRateWindow", 100, Range::closed(10, 10000)));
     s.maxIterations = static_cast<int>(dict.getIntOr("maxIterations", 20000, Range::closed(100, 1e6)));
     readSurface(dict, s);
+    if (s.allAxes) readAllAxes(dict, s);
     dict.warnUnused(poreMeshKeys);
     return s;
 }

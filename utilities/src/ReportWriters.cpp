@@ -50,6 +50,41 @@ std::string gnuplotQuoted(const std::string& text)
     return out;
 }
 
+/// Where several runs have a tensor (lbmPermeability's and foamPermeability's flowDirection all
+/// on one geometry): their components side by side, each against the first run's.
+void writeTensorsSideBySide(std::ostringstream& md, const std::vector<ReportRow>& rows)
+{
+    std::vector<const ReportRow*> tensors;
+    for (const ReportRow& r : rows)
+        if (r.tensor) tensors.push_back(&r);
+    if (tensors.size() < 2) return;
+    const ReportTensor& first = *tensors.front()->tensor;
+    md << "### The tensors side by side\n\n"
+       << "Each component [m²] and, in brackets, its difference from " << tensors.front()->name << " ("
+       << tensors.front()->series << ") over that run's largest diagonal entry.\n\n| component |";
+    for (const ReportRow* r : tensors) md << " " << r->name << " (" << r->series << ") |";
+    md << "\n|---|";
+    for (std::size_t n = 0; n < tensors.size(); ++n) md << "---|";
+    md << "\n";
+    const double scale = std::max({std::abs(first.k[0][0]), std::abs(first.k[1][1]), std::abs(first.k[2][2])});
+    static constexpr int order[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
+    for (const auto& [i, j] : order) {
+        md << "| k_" << "xyz"[i] << "xyz"[j] << " |";
+        for (const ReportRow* r : tensors) {
+            const double v = r->tensor->k[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
+            md << " " << formatNumber(v, 5);
+            if (r != tensors.front() && scale > 0)
+                md << " (" << detail::percent((v - first.k[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)]) / scale) << ")";
+            md << " |";
+        }
+        md << "\n";
+    }
+    md << "| anisotropy |";
+    for (const ReportRow* r : tensors)
+        md << " " << (r->tensor->anisotropy ? formatNumber(*r->tensor->anisotropy, 4) : std::string("unbounded")) << " |";
+    md << "\n\n";
+}
+
 } // namespace
 
 std::string formatReportMarkdown(const ReportSettings& settings, const std::vector<ReportRow>& rows,
@@ -125,6 +160,7 @@ std::string formatReportMarkdown(const ReportSettings& settings, const std::vect
             md << "anisotropy " << (t.anisotropy ? formatNumber(*t.anisotropy, 4) : std::string("unbounded (a direction without flow)"))
                << "; asymmetry " << cell(t.asymmetry, 3) << ".\n\n";
         }
+        writeTensorsSideBySide(md, rows);
     }
 
     const auto agreement = solverAgreement(rows);

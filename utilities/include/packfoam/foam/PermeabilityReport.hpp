@@ -63,7 +63,7 @@ struct ReportSettings {
 };
 
 /// The permeability tensor of a run of the three axes (permeability.json `tensor`; lbmPermeability
-/// flowDirection all, docs/lbm.md), as the report shows it.
+/// or foamPermeability with flowDirection all, docs/lbm.md, docs/openfoam.md), as the report shows it.
 struct ReportTensor {
     std::array<std::array<double, 3>, 3> k{}; ///< [m^2], rows i, columns j: the run driven along j
     std::string convention;                   ///< the file's `tensorConvention`

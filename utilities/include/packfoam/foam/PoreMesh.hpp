@@ -38,10 +38,17 @@ inline constexpr EnumNames<Contacts, 3> contactsNames{
     {{{Contacts::raw, "raw"}, {Contacts::shrink, "shrink"}, {Contacts::grow, "grow"}}}};
 
 /// system/poreMeshDict. Every key, its type, unit, default and range:
-///   flowDirection  x|y|z                     default z
-///   sides          wall|symmetry|cyclic      default wall (cyclic needs those axes periodic)
+///   flowDirection  x|y|z|all                 default z. all: the permeability tensor; poreMesh
+///                                            writes three cases DIR/x, DIR/y, DIR/z, each driven
+///                                            along its axis, with the other keys the same
+///                                            (needs a solid periodic along x, y and z: sides
+///                                            cyclic, drive bodyForce, buffer 0; the transverse
+///                                            flux leaves through the cyclic sides)
+///   sides          wall|symmetry|cyclic      default wall, cyclic with flowDirection all
+///                                            (cyclic needs those axes periodic)
 ///   drive          pressure|bodyForce        default bodyForce when the packing is periodic
-///                                            along the flow and buffer is 0, else pressure
+///                                            along the flow and buffer is 0 (and with
+///                                            flowDirection all), else pressure
 ///   background     integer in [4, 1000]      hex cells along the longest box edge; default 32
 ///   surfaceLevel   (min max), 0 <= min <= max <= 6   snappy refinement at the spheres; (0 0)
 ///   layers         integer in [0, 10]        prism layers that snappyHexMesh grows on the sphere
@@ -71,6 +78,8 @@ inline constexpr EnumNames<Contacts, 3> contactsNames{
 ///                                            join (drive defaults to pressure there)
 struct PoreMeshSettings {
     int flowAxis = 2;
+    /// flowDirection all: three cases, one per axis (alongAxis gives each one's settings).
+    bool allAxes = false;
     Sides sides = Sides::wall;
     std::optional<Drive> drive;     ///< not given: chosen from the packing
     int background = 32;
@@ -96,6 +105,8 @@ struct PoreMeshSettings {
     std::string where(std::string_view key) const;
     /// Throws InputError "file:line: key <message>", as Dictionary::fail does.
     [[noreturn]] void fail(std::string_view key, std::string_view message) const;
+    /// The settings of the case driven along `axis` (flowDirection all: the case DIR/<axis>).
+    PoreMeshSettings alongAxis(int axis) const;
 };
 
 /// Reads and checks the dictionary (InputError with file:line, key, value and the fix).
