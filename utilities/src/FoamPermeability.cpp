@@ -496,6 +496,11 @@ void writeContinuation(const fs::path& caseDir, long endTime)
 double runSimpleFoam(const fs::path& caseDir, int ranks)
 {
     if (ranks < 1) throw InputError("-parallel " + std::to_string(ranks) + ": the number of ranks must be >= 1.");
+    if (isAllAxesCase(caseDir)) {
+        double wall = 0;
+        for (int a = 0; a < 3; ++a) wall += runSimpleFoam(axisCase(caseDir, a), ranks);
+        return wall;
+    }
     requireOpenFoam(ranks > 1 ? std::vector<std::string>{"simpleFoam", "decomposePar", "reconstructPar", "mpirun"}
                               : std::vector<std::string>{"simpleFoam"});
     if (!fs::is_regular_file(caseDir / "constant" / "polyMesh" / "owner"))

@@ -81,7 +81,8 @@ Json computeFoamPermeabilityTensor(const std::filesystem::path& caseDir, const s
 /// reconstructPar), each logged to log.<app>. When simpleFoam stops (its runTimeControl) on a
 /// flow rate that judgeFlowRate does not accept, the run continues from its last state a
 /// window at a time (log.simpleFoam.2, .3, ...) until the verdict is steady or maxIterations
-/// is reached. Returns the wall time [s] of all passes.
+/// is reached. Returns the wall time [s] of all passes. A flowDirection all case: its three
+/// cases one after the other, the total wall time.
 double runSimpleFoam(const std::filesystem::path& caseDir, int ranks);
 
 /// Options of the foamPermeability app.
