@@ -2,7 +2,9 @@
 // on an orthorhombic array: one sphere (radius 0.4 of the short edge) centred in a periodic
 // 1 x 1 x 1.4 cell. Its symmetry (Bear 1972, Sec. 5.10: the principal axes of an orthorhombic
 // medium are its edges) gives k_xx = k_yy, k_zz apart from them and no off-diagonal terms; the
-// run along z is the one-axis run of the same settings. Needs OpenFOAM (label foam).
+// run along z is the one-axis run of the same settings. A chain of spheres along x = y tilts the
+// principal axes: k_xy = k_yx > 0 (the sign of the flux through the cyclic sides). Needs
+// OpenFOAM (label foam).
 #include "packfoam/core/AtomicFile.hpp"
 #include "packfoam/core/Log.hpp"
 #include "packfoam/foam/FoamPermeability.hpp"
@@ -102,4 +104,41 @@ TEST(OrthorhombicTensorFoam, TheTensorOfAnOrthorhombicArrayIsDiagonalWithKxxEqua
     EXPECT_NEAR(t["anisotropy"].get<double>(), largest / smallest, 2e-3 * largest / smallest);
     fs::remove_all(dir);
     fs::remove_all(single);
+}
+
+TEST(OrthorhombicTensorFoam, AChainOfSpheresAlongTheDiagonalGivesPositiveOffDiagonalTerms)
+{
+    if (!openFoamAvailable())
+        GTEST_SKIP() << "OpenFOAM's blockMesh/snappyHexMesh/checkMesh/simpleFoam are not on PATH; " << openFoamInstallHint;
+    // Four spheres on the line x = y of a periodic 1 x 1 x 0.5 cell: a porous wall along (1 1 0).
+    // Flow driven along x turns towards +y (k_xy > 0, the sign of the side flux), K is symmetric
+    // and its largest principal axis is (1 1 0)/sqrt 2 (the reflection x <-> y maps the cell onto
+    // itself); the LBM gives k_xy = 0.47 k_xx on it (docs/validation.md).
+    Packing p;
+    p.box.length = {1e-3, 1e-3, 0.5e-3};
+    p.box.periodic = {true, true, true};
+    for (double t : {0.125e-3, 0.375e-3, 0.625e-3, 0.875e-3}) p.spheres.push_back({{t, t, 0.25e-3}, 0.15e-3});
+    const fs::path dir = test::freshDir("diagonal-chain");
+    writePackingCsv(dir / "constant" / "packing.csv", p);
+    writeTextFile(dir / "system" / "poreMeshDict", "flowDirection all; background 32; layers 1;");
+    PoreMeshOptions mesh;
+    mesh.caseOptions.caseDir = dir;
+    mesh.run = true;
+    poreMesh(mesh);
+    FoamPermeabilityOptions solve;
+    solve.caseOptions.caseDir = dir;
+    solve.run = true;
+    foamPermeability(solve);
+    const Json t = readJson(dir / "postProcessing" / "foamPermeability" / "permeability.json");
+    ASSERT_TRUE(t["converged"].get<bool>());
+    const double kxx = t["tensor"][0][0], kyy = t["tensor"][1][1], kxy = t["tensor"][0][1], kyx = t["tensor"][1][0];
+    std::cout << "diagonal chain: k_xx " << formatNumber(kxx, 5) << ", k_yy " << formatNumber(kyy, 5) << ", k_xy "
+              << formatNumber(kxy, 5) << ", k_yx " << formatNumber(kyx, 5) << ", asymmetry " << t["asymmetry"] << "\n";
+    EXPECT_GT(kxy, 0.3 * kxx);
+    EXPECT_NEAR(kxy / kyx, 1.0, 1e-3);
+    EXPECT_NEAR(kxx / kyy, 1.0, 2e-3);
+    const Json& axis = t["principal"]["axes"][0];
+    EXPECT_NEAR(axis[0].get<double>(), std::sqrt(0.5), 1e-3);
+    EXPECT_NEAR(axis[1].get<double>(), std::sqrt(0.5), 1e-3);
+    fs::remove_all(dir);
 }

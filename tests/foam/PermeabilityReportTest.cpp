@@ -331,9 +331,11 @@ TEST(PermeabilityReport, TheOpenFoamTensorIsShownBesideTheLbms)
     writePermeabilityReport(s);
     const std::string md = readTextFile(s.outputDir / "report.md");
     EXPECT_NE(md.find("### The tensors side by side"), std::string::npos) << md;
-    // Each component against the first run's, over its largest diagonal entry: +2 % on x.
+    // Each component against the first run's: +2 % on x.
     EXPECT_NE(md.find("| k_xx | 2e-09 | 2.04e-09 (+2 %) |"), std::string::npos) << md;
     EXPECT_NE(md.find("| k_xy | 0 | 1e-12 (+0.05 %) |"), std::string::npos) << md;
+    // A diagonal entry against its own: k_zz +2 %, not +1 % of k_xx.
+    EXPECT_NE(md.find("| k_zz | 1e-09 | 1.02e-09 (+2 %) |"), std::string::npos) << md;
 }
 
 TEST(PermeabilityReport, FormationFactorIsShownWhereARunHasOne)

@@ -61,7 +61,8 @@ void writeTensorsSideBySide(std::ostringstream& md, const std::vector<ReportRow>
     const ReportTensor& first = *tensors.front()->tensor;
     md << "### The tensors side by side\n\n"
        << "Each component [m²] and, in brackets, its difference from " << tensors.front()->name << " ("
-       << tensors.front()->series << ") over that run's largest diagonal entry.\n\n| component |";
+       << tensors.front()->series << "): a diagonal entry's over that run's entry, an off-diagonal one's over "
+          "that run's largest diagonal entry.\n\n| component |";
     for (const ReportRow* r : tensors) md << " " << r->name << " (" << r->series << ") |";
     md << "\n|---|";
     for (std::size_t n = 0; n < tensors.size(); ++n) md << "---|";
@@ -73,8 +74,9 @@ void writeTensorsSideBySide(std::ostringstream& md, const std::vector<ReportRow>
         for (const ReportRow* r : tensors) {
             const double v = r->tensor->k[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
             md << " " << formatNumber(v, 5);
-            if (r != tensors.front() && scale > 0)
-                md << " (" << detail::percent((v - first.k[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)]) / scale) << ")";
+            const double reference = first.k[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
+            const double over = i == j ? std::abs(reference) : scale;
+            if (r != tensors.front() && over > 0) md << " (" << detail::percent((v - reference) / over) << ")";
             md << " |";
         }
         md << "\n";
