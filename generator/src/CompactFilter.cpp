@@ -316,26 +316,31 @@ private:
     void gather(const Sphere& me)
     {
         const double r = me.radius;
-        for (int k = 0; k < 3; ++k) {
-            cLo_[k].clear();
-            cHi_[k].clear();
-            cMid_[k].clear();
-        }
         Vec3 lo, hi;
         for (int k = 0; k < 3; ++k) {
             regionLo_[k] = me.centre[k] - r - reach_;
             lo[k] = regionLo_[k] - rMax_;
             hi[k] = me.centre[k] + r + rMax_;
         }
+        // Each sphere visited is written as the next candidate and counted only if it
+        // overlaps the region: no branch on the outcome (they mispredict about half the time).
+        nCandidates_ = 0;
         grid_.forEachIn(lo, hi, [&](const Sphere& o) {
-            for (int k = 0; k < 3; ++k)
-                if (!(o.centre[k] + o.radius > regionLo_[k] && o.centre[k] - o.radius < me.centre[k] + r))
-                    return;
+            if (nCandidates_ == cLo_[0].size())
+                for (int k = 0; k < 3; ++k) {
+                    cLo_[k].resize(2 * nCandidates_ + 16);
+                    cHi_[k].resize(2 * nCandidates_ + 16);
+                    cMid_[k].resize(2 * nCandidates_ + 16);
+                }
+            bool inside = true;
             for (int k = 0; k < 3; ++k) {
-                cLo_[k].push_back(o.centre[k] - o.radius);
-                cHi_[k].push_back(o.centre[k] + o.radius);
-                cMid_[k].push_back(o.centre[k]);
+                const double bottom = o.centre[k] - o.radius, top = o.centre[k] + o.radius;
+                inside = inside & (top > regionLo_[k]) & (bottom < me.centre[k] + r);
+                cLo_[k][nCandidates_] = bottom;
+                cHi_[k][nCandidates_] = top;
+                cMid_[k][nCandidates_] = o.centre[k];
             }
+            nCandidates_ += inside;
         });
     }
 
@@ -379,7 +384,7 @@ private:
         constexpr double none = -std::numeric_limits<double>::infinity();
         double px = 0, py = 0, pz = 0;
         double ex = none, ey = none, ez = none, lx = none, ly = none, lz = none;
-        const std::size_t nc = cLo_[0].size();
+        const std::size_t nc = nCandidates_;
         const double *bx = cLo_[0].data(), *by = cLo_[1].data(), *bz = cLo_[2].data();
         const double *tx = cHi_[0].data(), *ty = cHi_[1].data(), *tz = cHi_[2].data();
         const double *mx = cMid_[0].data(), *my = cMid_[1].data(), *mz = cMid_[2].data();
@@ -418,11 +423,11 @@ private:
         qhi[c] += rMax_;
         grid_.forEachBelow(
             a, std::min(me.centre[a], regionLo_[a] + rMax_), qlo, qhi,
-            [&](const Sphere& o) {
-                if (o.centre[b] + o.radius > lo[b] && o.centre[b] - o.radius < hi[b] &&
-                    o.centre[c] + o.radius > lo[c] && o.centre[c] - o.radius < hi[c] &&
-                    o.centre[a] < me.centre[a])
-                    plane = std::max(plane, o.centre[a] + o.radius);
+            [&](const Sphere& o) { // branch-free, as in gather(); plane >= 0 (the box face)
+                const bool below = (o.centre[b] + o.radius > lo[b]) & (o.centre[b] - o.radius < hi[b]) &
+                                   (o.centre[c] + o.radius > lo[c]) & (o.centre[c] - o.radius < hi[c]) &
+                                   (o.centre[a] < me.centre[a]);
+                plane = std::max(plane, below ? o.centre[a] + o.radius : 0.0);
             },
             [&](double top) { return top <= plane; });
     }
@@ -439,6 +444,7 @@ private:
     Vec3 regionLo_;
     /// Candidates as structure-of-arrays: lowest point, highest point and centre per axis.
     std::array<std::vector<double>, 3> cLo_, cHi_, cMid_;
+    std::size_t nCandidates_ = 0; ///< the candidates: the first entries of cLo_, cHi_, cMid_
     Vec3 candidatePlane_; ///< per axis: the plane over the candidates alone
     Vec3 plane_;          ///< per axis: the plane for the sphere where it is now
     std::array<bool, 3> fromColumn_{}; ///< per axis: plane_ came from the column search
