@@ -260,8 +260,11 @@ public:
     int compact(std::size_t m)
     {
         Sphere& me = s_[m];
-        gather(me);
-        updatePlanes(me);
+        columnPlanes(me);
+        if (std::max({gapOf(me, 0), gapOf(me, 1), gapOf(me, 2)}) < farGap()) {
+            gather(me);
+            updatePlanes(me);
+        }
         int moves = 0;
         for (;;) {
             Vec3 gap;
@@ -280,8 +283,12 @@ public:
             ++moves;
             const double lo = me.centre[w] - me.radius, hi = me.centre[w] + me.radius;
             if (lo < regionLo_[w]) {
-                gather(me);
-                updatePlanes(me, w);
+                if (gapOf(me, w) >= farGap()) {
+                    columnPlanes(me, w);
+                } else {
+                    gather(me);
+                    updatePlanes(me, w);
+                }
             } else if (lo < enter_[w] || hi <= leave_[w]) {
                 updatePlanes(me, w);
             } else {
@@ -310,6 +317,28 @@ private:
             for (int k = 0; k < 3; ++k)
                 e[k] = std::max(e[k], sp.centre[k] + sp.radius);
         return e;
+    }
+
+    double gapOf(const Sphere& me, int a) const { return me.centre[a] - me.radius - plane_[a]; }
+    /// A gap at which the next move along its axis leaves any region gathered now: from
+    /// there on the sphere is far from what will hold it on that axis.
+    double farGap() const { return 3 * reach_; }
+
+    /// Far from what will hold it, the sphere takes its planes straight from the columns below
+    /// it, and gathers no candidates: the next move would leave their region. The plane of
+    /// axis `moved` is the one it had; no region is left, so the next move decides again.
+    void columnPlanes(const Sphere& me, int moved = -1)
+    {
+        const double r = me.radius;
+        const Vec3 lo{me.centre.x - r, me.centre.y - r, me.centre.z - r};
+        const Vec3 hi{me.centre.x + r, me.centre.y + r, me.centre.z + r};
+        constexpr double none = std::numeric_limits<double>::infinity();
+        regionLo_ = {none, none, none};
+        for (int a = 0; a < 3; ++a)
+            if (a != moved) {
+                plane_[a] = 0;
+                searchColumnBelow(a, me, lo, hi, plane_[a]);
+            }
     }
 
     /// The compacted spheres that overlap the region from `reach` below the sphere to its top.
