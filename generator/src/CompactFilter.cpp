@@ -234,13 +234,16 @@ namespace {
 /// Algorithm 2, one sphere at a time in layout order, over the grid of those already
 /// compacted. Candidates are gathered once for a region reaching `reach` below the sphere; a
 /// plane found inside it is exact (every sphere that can set a higher plane is a candidate),
-/// otherwise the column below is searched. Leaving the region re-gathers.
+/// otherwise the column below is searched. Leaving the region re-gathers. Far from what will
+/// hold it (a gap of three reaches or more: the next move along that axis leaves any region
+/// gathered now) the sphere takes its planes from the columns below alone and gathers
+/// nothing; this cut the gathers from 9.8 to 2.9 per sphere (docs/benchmarks.md).
 ///
 /// The moves are the paper's, but the planes are recomputed only where a move can change
 /// them, so the packing is, bit for bit, the one that recomputing them after every move gives
-/// (tests/generator/CompactFilterTest.cpp compares the two). A move along axis w leaves the plane of w as it was: the spheres that
-/// overlap the moving one on the other two axes lie wholly below or wholly above it on w, and
-/// it moves by less than its gap. The planes of the other two axes change only when a sphere
+/// (tests/generator/CompactFilterTest.cpp compares the two). A move along axis w leaves the
+/// plane of w as it was: the spheres that overlap the moving one on the other two axes lie
+/// wholly below or wholly above it on w, and it moves by less than its gap. The planes of the other two axes change only when a sphere
 /// starts or stops overlapping it on w. Among the candidates that happens when its lowest
 /// point passes below the highest candidate top still under it, or its highest point reaches
 /// the highest candidate bottom under it (`enter_`, `leave_`), and a plane from the
