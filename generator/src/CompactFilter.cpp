@@ -234,13 +234,16 @@ namespace {
 /// Algorithm 2, one sphere at a time in layout order, over the grid of those already
 /// compacted. Candidates are gathered once for a region reaching `reach` below the sphere; a
 /// plane found inside it is exact (every sphere that can set a higher plane is a candidate),
-/// otherwise the column below is searched. Leaving the region re-gathers.
+/// otherwise the column below is searched. Leaving the region re-gathers. Far from what will
+/// hold it (a gap of three reaches or more: the next move along that axis leaves any region
+/// gathered now) the sphere takes its planes from the columns below alone and gathers
+/// nothing; this cut the gathers from 9.8 to 2.9 per sphere (docs/benchmarks.md).
 ///
 /// The moves are the paper's, but the planes are recomputed only where a move can change
 /// them, so the packing is, bit for bit, the one that recomputing them after every move gives
-/// (tests/generator/CompactFilterTest.cpp compares the two). A move along axis w leaves the plane of w as it was: the spheres that
-/// overlap the moving one on the other two axes lie wholly below or wholly above it on w, and
-/// it moves by less than its gap. The planes of the other two axes change only when a sphere
+/// (tests/generator/CompactFilterTest.cpp compares the two). A move along axis w leaves the
+/// plane of w as it was: the spheres that overlap the moving one on the other two axes lie
+/// wholly below or wholly above it on w, and it moves by less than its gap. The planes of the other two axes change only when a sphere
 /// starts or stops overlapping it on w. Among the candidates that happens when its lowest
 /// point passes below the highest candidate top still under it, or its highest point reaches
 /// the highest candidate bottom under it (`enter_`, `leave_`), and a plane from the
@@ -260,8 +263,11 @@ public:
     int compact(std::size_t m)
     {
         Sphere& me = s_[m];
-        gather(me);
-        updatePlanes(me);
+        columnPlanes(me);
+        if (std::max({gapOf(me, 0), gapOf(me, 1), gapOf(me, 2)}) < farGap()) {
+            gather(me);
+            updatePlanes(me);
+        }
         int moves = 0;
         for (;;) {
             Vec3 gap;
@@ -280,8 +286,12 @@ public:
             ++moves;
             const double lo = me.centre[w] - me.radius, hi = me.centre[w] + me.radius;
             if (lo < regionLo_[w]) {
-                gather(me);
-                updatePlanes(me, w);
+                if (gapOf(me, w) >= farGap()) {
+                    columnPlanes(me, w);
+                } else {
+                    gather(me);
+                    updatePlanes(me, w);
+                }
             } else if (lo < enter_[w] || hi <= leave_[w]) {
                 updatePlanes(me, w);
             } else {
@@ -312,30 +322,57 @@ private:
         return e;
     }
 
+    double gapOf(const Sphere& me, int a) const { return me.centre[a] - me.radius - plane_[a]; }
+    /// A gap at which the next move along its axis leaves any region gathered now: from
+    /// there on the sphere is far from what will hold it on that axis.
+    double farGap() const { return 3 * reach_; }
+
+    /// Far from what will hold it, the sphere takes its planes straight from the columns below
+    /// it, and gathers no candidates: the next move would leave their region. The plane of
+    /// axis `moved` is the one it had; no region is left, so the next move decides again.
+    void columnPlanes(const Sphere& me, int moved = -1)
+    {
+        const double r = me.radius;
+        const Vec3 lo{me.centre.x - r, me.centre.y - r, me.centre.z - r};
+        const Vec3 hi{me.centre.x + r, me.centre.y + r, me.centre.z + r};
+        constexpr double none = std::numeric_limits<double>::infinity();
+        regionLo_ = {none, none, none};
+        for (int a = 0; a < 3; ++a)
+            if (a != moved) {
+                plane_[a] = 0;
+                searchColumnBelow(a, me, lo, hi, plane_[a]);
+            }
+    }
+
     /// The compacted spheres that overlap the region from `reach` below the sphere to its top.
     void gather(const Sphere& me)
     {
         const double r = me.radius;
-        for (int k = 0; k < 3; ++k) {
-            cLo_[k].clear();
-            cHi_[k].clear();
-            cMid_[k].clear();
-        }
         Vec3 lo, hi;
         for (int k = 0; k < 3; ++k) {
             regionLo_[k] = me.centre[k] - r - reach_;
             lo[k] = regionLo_[k] - rMax_;
             hi[k] = me.centre[k] + r + rMax_;
         }
+        // Each sphere visited is written as the next candidate and counted only if it
+        // overlaps the region: no branch on the outcome (they mispredict about half the time).
+        nCandidates_ = 0;
         grid_.forEachIn(lo, hi, [&](const Sphere& o) {
-            for (int k = 0; k < 3; ++k)
-                if (!(o.centre[k] + o.radius > regionLo_[k] && o.centre[k] - o.radius < me.centre[k] + r))
-                    return;
+            if (nCandidates_ == cLo_[0].size())
+                for (int k = 0; k < 3; ++k) {
+                    cLo_[k].resize(2 * nCandidates_ + 16);
+                    cHi_[k].resize(2 * nCandidates_ + 16);
+                    cMid_[k].resize(2 * nCandidates_ + 16);
+                }
+            bool inside = true;
             for (int k = 0; k < 3; ++k) {
-                cLo_[k].push_back(o.centre[k] - o.radius);
-                cHi_[k].push_back(o.centre[k] + o.radius);
-                cMid_[k].push_back(o.centre[k]);
+                const double bottom = o.centre[k] - o.radius, top = o.centre[k] + o.radius;
+                inside = inside & (top > regionLo_[k]) & (bottom < me.centre[k] + r);
+                cLo_[k][nCandidates_] = bottom;
+                cHi_[k][nCandidates_] = top;
+                cMid_[k][nCandidates_] = o.centre[k];
             }
+            nCandidates_ += inside;
         });
     }
 
@@ -379,7 +416,7 @@ private:
         constexpr double none = -std::numeric_limits<double>::infinity();
         double px = 0, py = 0, pz = 0;
         double ex = none, ey = none, ez = none, lx = none, ly = none, lz = none;
-        const std::size_t nc = cLo_[0].size();
+        const std::size_t nc = nCandidates_;
         const double *bx = cLo_[0].data(), *by = cLo_[1].data(), *bz = cLo_[2].data();
         const double *tx = cHi_[0].data(), *ty = cHi_[1].data(), *tz = cHi_[2].data();
         const double *mx = cMid_[0].data(), *my = cMid_[1].data(), *mz = cMid_[2].data();
@@ -418,11 +455,11 @@ private:
         qhi[c] += rMax_;
         grid_.forEachBelow(
             a, std::min(me.centre[a], regionLo_[a] + rMax_), qlo, qhi,
-            [&](const Sphere& o) {
-                if (o.centre[b] + o.radius > lo[b] && o.centre[b] - o.radius < hi[b] &&
-                    o.centre[c] + o.radius > lo[c] && o.centre[c] - o.radius < hi[c] &&
-                    o.centre[a] < me.centre[a])
-                    plane = std::max(plane, o.centre[a] + o.radius);
+            [&](const Sphere& o) { // branch-free, as in gather(); plane >= 0 (the box face)
+                const bool below = (o.centre[b] + o.radius > lo[b]) & (o.centre[b] - o.radius < hi[b]) &
+                                   (o.centre[c] + o.radius > lo[c]) & (o.centre[c] - o.radius < hi[c]) &
+                                   (o.centre[a] < me.centre[a]);
+                plane = std::max(plane, below ? o.centre[a] + o.radius : 0.0);
             },
             [&](double top) { return top <= plane; });
     }
@@ -439,6 +476,7 @@ private:
     Vec3 regionLo_;
     /// Candidates as structure-of-arrays: lowest point, highest point and centre per axis.
     std::array<std::vector<double>, 3> cLo_, cHi_, cMid_;
+    std::size_t nCandidates_ = 0; ///< the candidates: the first entries of cLo_, cHi_, cMid_
     Vec3 candidatePlane_; ///< per axis: the plane over the candidates alone
     Vec3 plane_;          ///< per axis: the plane for the sphere where it is now
     std::array<bool, 3> fromColumn_{}; ///< per axis: plane_ came from the column search
