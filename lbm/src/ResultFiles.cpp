@@ -33,7 +33,9 @@ Json permeabilityJson(const PermeabilityResult& r, const LbmSettings& s)
     j["wallTime"] = r.lattice.wallTime;
     j["mlups"] = r.lattice.mlups;
     j["steps"] = r.lattice.steps;
-    j["resolution"] = s.resolution;
+    // An image sets the lattice, one node per voxel: its cells along the longest edge, as the
+    // resolution of a packing counts them (lbmDict's resolution is not read then).
+    j["resolution"] = s.image ? std::max({r.cells[0], r.cells[1], r.cells[2]}) : s.resolution;
     j["cells"] = {r.cells[0], r.cells[1], r.cells[2]};
     j["physDx"] = r.physDx;
     j["tau"] = s.solver.tau;

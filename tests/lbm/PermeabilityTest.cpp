@@ -310,6 +310,7 @@ TEST(Permeability, VoxelImageGivesThePackingsHalfwayResult)
     const Json j = readJson(dir / "postProcessing/lbmPermeability/permeability.json");
     EXPECT_NEAR(j["permeability"].get<double>() / fromPacking, 1, 1e-9);
     EXPECT_EQ(j["image"].get<std::string>(), "constant/voxels.vti");
+    EXPECT_EQ(j["resolution"].get<int>(), 12); // the image's voxels along its longest edge, not lbmDict's default
     // The same voxels as MetaImage and as a TIFF stack, 0/255 and inverted: the same k.
     VoxelGrid image = grid;
     for (auto& s : image.solid) s = s ? 0 : 255;
