@@ -303,17 +303,6 @@ private:
         pending_ = true;
     }
 
-    /// An even and an odd half-step in one sweep over memory (temporal blocking; Wellein et al.
-    /// 2009 for stencils): the odd step of block k follows the even step of block k + lag, by
-    /// which time every slot k's moves touch (blocks k - lag .. k + lag) has had its even step
-    /// and is still in cache, so each population line comes from memory once per two steps
-    /// instead of twice. Chunk borders: each chunk first steps its last lag blocks (even), which
-    /// the next chunk's first odd steps read; after a barrier each chunk sweeps the rest; after a
-    /// second barrier each chunk takes the odd steps it deferred: its last lag blocks (they read
-    /// the next chunk's first even steps) and the blocks whose moves reach outside the window
-    /// (where the periodic wrap sends links across the lattice). Every half-step of every block runs
-    /// exactly as in halfStep(), in an order that respects what each reads: the same result, bit
-    /// for bit.
     /// The even half-step of the blocks whose output crosses to another rank (borderBlocks_).
     template <bool Plain>
     void borderEvenSteps()
@@ -327,6 +316,17 @@ private:
         for (std::size_t i = 0; i < count; ++i) stepBlock<false, Plain>(f, blocks[i], p, pending);
     }
 
+    /// An even and an odd half-step in one sweep over memory (temporal blocking; Wellein et al.
+    /// 2009 for stencils): the odd step of block k follows the even step of block k + lag, by
+    /// which time every slot k's moves touch (blocks k - lag .. k + lag) has had its even step
+    /// and is still in cache, so each population line comes from memory once per two steps
+    /// instead of twice. Chunk borders: each chunk first steps its last lag blocks (even), which
+    /// the next chunk's first odd steps read; after a barrier each chunk sweeps the rest; after a
+    /// second barrier each chunk takes the odd steps it deferred: its last lag blocks (they read
+    /// the next chunk's first even steps) and the blocks whose moves reach outside the window
+    /// (where the periodic wrap sends links across the lattice). Every half-step of every block runs
+    /// exactly as in halfStep(), in an order that respects what each reads: the same result, bit
+    /// for bit.
     /// `evenDone`: blocks whose even step was already taken (borderEvenSteps), or nullptr.
     template <bool Plain>
     void fusedSteps(const std::uint8_t* evenDone = nullptr)

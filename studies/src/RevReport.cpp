@@ -3,11 +3,10 @@
 #include "packfoam/study/RevReport.hpp"
 
 #include "packfoam/core/AtomicFile.hpp"
-#include "packfoam/core/Executable.hpp"
+#include "packfoam/core/Gnuplot.hpp"
 #include "packfoam/core/Log.hpp"
 #include "packfoam/study/RevStudy.hpp"
 
-#include <cstdlib>
 #include <sstream>
 
 namespace packfoam::study {
@@ -30,16 +29,6 @@ std::string sizeText(double size, const RevPlan& plan) { return formatNumber(siz
 std::string meanStd(const SampleStatistics& s, int digits)
 {
     return formatNumber(s.mean, digits) + (s.stdDev ? " ± " + formatNumber(*s.stdDev, 2) : std::string());
-}
-
-std::string quoteShell(const fs::path& p)
-{
-    std::string out = "'";
-    for (char c : p.string()) {
-        if (c == '\'') out += "'\\''";
-        else out += c;
-    }
-    return out + "'";
 }
 
 } // namespace
@@ -148,17 +137,8 @@ bool writeRevPlot(const fs::path& dir, const RevStudyResult& r, bool runGnuplot)
         "unset multiplot\n";
     writeTextFile(dir / "rev.gp", gp);
     if (!runGnuplot) return false;
-    if (!findExecutable("gnuplot")) {
-        warning("gnuplot is not on PATH: " + (dir / "rev.gp").string() + " is written but no rev.png; install it with "
-                "'apt-get install -y gnuplot-nox'.");
-        return false;
-    }
-    std::error_code ec;
-    fs::remove(dir / "rev.png", ec);
-    const std::string cmd = "cd " + quoteShell(dir) + " && gnuplot rev.gp > log.gnuplot 2>&1";
-    const int rc = std::system(cmd.c_str());
-    if (rc != 0 || !fs::is_regular_file(dir / "rev.png") || fs::file_size(dir / "rev.png") == 0) {
-        warning("gnuplot failed on " + (dir / "rev.gp").string() + "; see " + (dir / "log.gnuplot").string());
+    if (const auto problem = plotWithGnuplot(dir, "rev.gp", "rev.png")) {
+        warning(*problem);
         return false;
     }
     return true;

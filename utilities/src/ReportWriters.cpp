@@ -7,11 +7,11 @@
 #include "packfoam/core/PoreSpaceMeasures.hpp"
 #include "packfoam/core/AtomicFile.hpp"
 #include "packfoam/core/Executable.hpp"
+#include "packfoam/core/Gnuplot.hpp"
 #include "packfoam/core/Log.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <sstream>
 
 namespace packfoam::foam {
@@ -27,16 +27,6 @@ namespace {
 std::string cell(const std::optional<double>& v, int digits = 4)
 {
     return v ? formatNumber(*v, digits) : std::string("–");
-}
-
-std::string quoteShell(const fs::path& p)
-{
-    std::string out = "'";
-    for (char c : p.string()) {
-        if (c == '\'') out += "'\\''";
-        else out += c;
-    }
-    return out + "'";
 }
 
 /// Text inside a gnuplot double-quoted string.
@@ -332,13 +322,8 @@ std::vector<std::string> runScripts(const fs::path& dir, const std::vector<std::
         const std::string script = png.substr(0, png.size() - 4) + ".gp";
         writeTextFile(dir / script, gp);
         if (!haveGnuplot) continue;
-        std::error_code ec;
-        fs::remove(dir / png, ec);
-        const std::string cmd = "cd " + quoteShell(dir) + " && gnuplot " + script + " > log.gnuplot." +
-                                script.substr(0, script.size() - 3) + " 2>&1";
-        const int rc = std::system(cmd.c_str());
-        if (rc != 0 || !fs::is_regular_file(dir / png) || fs::file_size(dir / png) == 0)
-            warning("gnuplot failed on " + (dir / script).string() + "; see " + (dir / ("log.gnuplot." + script.substr(0, script.size() - 3))).string());
+        if (const auto problem = plotWithGnuplot(dir, script, png))
+            warning(*problem);
         else
             made.push_back(png);
     }
