@@ -439,8 +439,12 @@ const DictValue& Dictionary::single(std::string_view key) const
 
 void Dictionary::checkRange(std::string_view key, double value, const Range& allowed) const
 {
-    if (!allowed.contains(value))
-        fail(key, formatNumber(value) + " is out of range; allowed: " + allowed.describe());
+    if (allowed.contains(value)) return;
+    // The fix where a closed bound was passed: the nearest value allowed.
+    std::string nearest;
+    if (value > allowed.max && !allowed.maxOpen) nearest = "; the largest allowed is " + formatNumber(allowed.max);
+    if (value < allowed.min && !allowed.minOpen) nearest = "; the smallest allowed is " + formatNumber(allowed.min);
+    fail(key, formatNumber(value) + " is out of range; allowed: " + allowed.describe() + nearest);
 }
 
 double Dictionary::getScalar(std::string_view key, const Range& allowed) const

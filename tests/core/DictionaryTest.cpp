@@ -106,6 +106,13 @@ TEST(Dictionary, ErrorsNameFileLineKeyFoundAndAllowed)
                 HasSubstr("required key 'min' is missing in sub-dictionary 'x'"));
     EXPECT_THAT(test::errorOf<InputError>([] { parse("r { min -1; }").subDict("r").getScalar("min", Range::positive()); }),
                 HasSubstr("r.min -1 is out of range; allowed: > 0"));
+    // Past a closed bound the error names the nearest value allowed; past an open one it cannot.
+    EXPECT_THAT(test::errorOf<InputError>([] { parse("layers 12;").getScalar("layers", Range::closed(0, 10)); }),
+                HasSubstr("layers 12 is out of range; allowed: [0, 10]; the largest allowed is 10"));
+    EXPECT_THAT(test::errorOf<InputError>([] { parse("layers -1;").getScalar("layers", Range::closed(0, 10)); }),
+                HasSubstr("; the smallest allowed is 0"));
+    EXPECT_THAT(test::errorOf<InputError>([] { parse("f 1.2;").getScalar("f", Range::open(0, 1)); }),
+                Not(HasSubstr("allowed is")));
     EXPECT_THAT(test::errorOf<InputError>([] { parse("sides walls;").getChoice("sides", {"wall", "periodic"}); }),
                 HasSubstr("'walls' is not allowed; use one of: wall | periodic"));
     EXPECT_THAT(test::errorOf<InputError>([] { parse("a 1\nb 2;").getScalar("a"); }), HasSubstr("has 3 values"));

@@ -47,13 +47,9 @@ fs::path writeAppCase(const std::string& name, const std::string& dict)
     return dir;
 }
 
-} // namespace
-
-TEST(OrthorhombicTensorFoam, TheTensorOfAnOrthorhombicArrayIsDiagonalWithKxxEqualKyy)
+/// poreMesh -run, then foamPermeability -run on the case: its permeability.json.
+Json meshAndSolve(const fs::path& dir)
 {
-    if (!openFoamAvailable())
-        GTEST_SKIP() << "OpenFOAM's blockMesh/snappyHexMesh/checkMesh/simpleFoam are not on PATH; " << openFoamInstallHint;
-    const fs::path dir = writeAppCase("orthorhombic-all", "flowDirection all; " + meshSettings);
     PoreMeshOptions mesh;
     mesh.caseOptions.caseDir = dir;
     mesh.run = true;
@@ -62,15 +58,21 @@ TEST(OrthorhombicTensorFoam, TheTensorOfAnOrthorhombicArrayIsDiagonalWithKxxEqua
     solve.caseOptions.caseDir = dir;
     solve.run = true;
     foamPermeability(solve);
-    const Json t = readJson(dir / "postProcessing" / "foamPermeability" / "permeability.json");
+    return readJson(dir / "postProcessing" / "foamPermeability" / "permeability.json");
+}
+
+} // namespace
+
+TEST(OrthorhombicTensorFoam, TheTensorOfAnOrthorhombicArrayIsDiagonalWithKxxEqualKyy)
+{
+    if (!openFoamAvailable())
+        GTEST_SKIP() << "OpenFOAM's blockMesh/snappyHexMesh/checkMesh/simpleFoam are not on PATH; " << openFoamInstallHint;
+    const fs::path dir = writeAppCase("orthorhombic-all", "flowDirection all; " + meshSettings);
+    const Json t = meshAndSolve(dir);
 
     // The one-axis run along z of the same settings.
     const fs::path single = writeAppCase("orthorhombic-z", "flowDirection z; sides cyclic; " + meshSettings);
-    mesh.caseOptions.caseDir = single;
-    poreMesh(mesh);
-    solve.caseOptions.caseDir = single;
-    foamPermeability(solve);
-    const Json z = readJson(single / "postProcessing" / "foamPermeability" / "permeability.json");
+    const Json z = meshAndSolve(single);
 
     ASSERT_TRUE(t["converged"].get<bool>());
     ASSERT_TRUE(z["converged"].get<bool>());
@@ -121,15 +123,7 @@ TEST(OrthorhombicTensorFoam, AChainOfSpheresAlongTheDiagonalGivesPositiveOffDiag
     const fs::path dir = test::freshDir("diagonal-chain");
     writePackingCsv(dir / "constant" / "packing.csv", p);
     writeTextFile(dir / "system" / "poreMeshDict", "flowDirection all; background 32; layers 1;");
-    PoreMeshOptions mesh;
-    mesh.caseOptions.caseDir = dir;
-    mesh.run = true;
-    poreMesh(mesh);
-    FoamPermeabilityOptions solve;
-    solve.caseOptions.caseDir = dir;
-    solve.run = true;
-    foamPermeability(solve);
-    const Json t = readJson(dir / "postProcessing" / "foamPermeability" / "permeability.json");
+    const Json t = meshAndSolve(dir);
     ASSERT_TRUE(t["converged"].get<bool>());
     const double kxx = t["tensor"][0][0], kyy = t["tensor"][1][1], kxy = t["tensor"][0][1], kyx = t["tensor"][1][0];
     std::cout << "diagonal chain: k_xx " << formatNumber(kxx, 5) << ", k_yy " << formatNumber(kyy, 5) << ", k_xy "
