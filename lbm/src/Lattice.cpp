@@ -4,6 +4,8 @@
 // the AA pattern's neighbour slots (Bailey et al. 2009).
 #include "packfoam/lbm/Lattice.hpp"
 
+#include "Communicator.hpp"
+
 #include "packfoam/core/Error.hpp"
 #include "packfoam/lbm/D3Q19.hpp"
 
@@ -362,6 +364,30 @@ std::vector<SparseLattice::SpecialLink> SparseLattice::specialLinks() const
         }
     }
     return links;
+}
+
+
+namespace {
+
+/// The axis a parallel run is cut along: the longest (its slabs have the smallest faces), z on
+/// a tie (the slowest in cell order, so that each rank's nodes are one range of cells).
+int decompositionAxis(const LatticeGeometry& g)
+{
+    int axis = 2;
+    for (int a = 1; a >= 0; --a)
+        if (g.cells[a] > g.cells[axis]) axis = a;
+    return axis;
+}
+
+} // namespace
+
+SparseLattice rankLattice(const LatticeGeometry& geometry)
+{
+    if (!comm::distributed()) return SparseLattice(geometry);
+    SparseLattice lattice(geometry, balancedSlabs(geometry, decompositionAxis(geometry), comm::size(), comm::rank()));
+    if (comm::any(lattice.nodeCount() == 0))
+        throw InputError("a rank's slab of the lattice holds no fluid node; run on fewer ranks.");
+    return lattice;
 }
 
 } // namespace packfoam::lbm

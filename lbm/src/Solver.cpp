@@ -194,16 +194,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-/// The axis a parallel run is cut along: the longest (its slabs have the smallest faces), z on
-/// a tie (the slowest in cell order, so that each rank's nodes are one range of cells).
-int decompositionAxis(const LatticeGeometry& g)
-{
-    int axis = 2;
-    for (int a = 1; a >= 0; --a)
-        if (g.cells[a] > g.cells[axis]) axis = a;
-    return axis;
-}
-
 /// The moments of every rank's nodes.
 FlowMoments allRanks(FlowMoments m)
 {
@@ -341,15 +331,8 @@ LatticeSolution solveLatticePermeability(const LatticeGeometry& input, const Sol
     const bool distributed = comm::distributed();
     if (distributed && s.kernel == KernelChoice::Reference)
         throw InputError("kernel reference runs on one rank only; run it without mpirun and -parallel, or use the AA kernel.");
-    if (distributed) {
-        // Each rank steps its slab; the nodes one link beyond it are ghosts (Lattice.hpp).
-        lattice = std::make_unique<SparseLattice>(
-            geometry, balancedSlabs(geometry, decompositionAxis(geometry), comm::size(), comm::rank()));
-        if (comm::any(lattice->nodeCount() == 0))
-            throw InputError("a rank's slab of the lattice holds no fluid node; run on fewer ranks.");
-    } else if (s.kernel == KernelChoice::Aa) {
-        lattice = std::make_unique<SparseLattice>(geometry);
-    }
+    // Each rank steps its slab; the nodes one link beyond it are ghosts (Lattice.hpp).
+    if (distributed || s.kernel == KernelChoice::Aa) lattice = std::make_unique<SparseLattice>(rankLattice(geometry));
     auto kernel = makeKernel(geometry, lattice, s, collision);
 
     LatticeSolution out;

@@ -184,4 +184,9 @@ private:
     std::vector<HaloNeighbour> halo_;
 };
 
+/// The lattice this process steps: every fluid cell on one rank; in a parallel run its slab
+/// along the decomposition axis (the longest, z on a tie), balanced by fluid cells, and the ghost
+/// nodes beyond it. Collective in a parallel run; InputError where a rank's slab holds no fluid.
+SparseLattice rankLattice(const LatticeGeometry& geometry);
+
 } // namespace packfoam::lbm
