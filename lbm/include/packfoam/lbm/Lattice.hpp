@@ -78,6 +78,10 @@ struct LatticeGeometry {
                static_cast<std::size_t>(cells[0]) *
                    (static_cast<std::size_t>(j) + static_cast<std::size_t>(cells[1]) * static_cast<std::size_t>(k));
     }
+    /// The cells of the whole lattice, of which a parallel rank may hold a window of layers.
+    std::array<int, 3> wholeCells() const { return cells; }
+    /// The cell of the whole lattice (its linear index) that cell `cell` of this geometry is.
+    std::size_t wholeCell(std::size_t cell) const { return cell; }
     std::size_t fluidCount() const;
     double porosity() const { return static_cast<double>(fluidCount()) / static_cast<double>(cellCount()); }
     /// Linear index of the cell reached from (i,j,k) along c, wrapped on periodic axes;
