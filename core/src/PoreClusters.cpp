@@ -125,6 +125,7 @@ PoreClusters labelPoreClusters(std::array<int, 3> n, const std::vector<std::uint
         r.touches.push_back(touches);
         r.percolating.push_back(r.throughWrap ? wraps : touches[0] && touches[1]);
     }
+    r.period = std::move(period);
     return r;
 }
 

@@ -57,7 +57,10 @@ std::array<int, 2> cellRange(double c, double r, double h, int n)
 
 } // namespace
 
-VoxelGrid voxelise(const Packing& packing, int cellsAlongLongestEdge)
+namespace {
+
+/// The cells voxelise() gives the packing's box, and their edge.
+VoxelGrid gridOf(const Packing& packing, int cellsAlongLongestEdge)
 {
     if (cellsAlongLongestEdge < 1)
         throw InputError("voxelise: resolution " + std::to_string(cellsAlongLongestEdge) +
@@ -76,24 +79,56 @@ VoxelGrid voxelise(const Packing& packing, int cellsAlongLongestEdge)
     if (total > 2147483647.0)
         throw InputError("voxelise: resolution " + std::to_string(cellsAlongLongestEdge) + " gives " +
                          formatNumber(total, 4) + " cells, more than 2^31; lower the resolution.");
+    return grid;
+}
+
+} // namespace
+
+VoxelGrid voxelise(const Packing& packing, int cellsAlongLongestEdge)
+{
+    const VoxelGrid whole = gridOf(packing, cellsAlongLongestEdge);
+    return voxeliseLayers(packing, cellsAlongLongestEdge, 2, 0, whole.cells[2]);
+}
+
+VoxelGrid voxeliseLayers(const Packing& packing, int cellsAlongLongestEdge, int axis, int firstLayer, int count)
+{
+    VoxelGrid grid = gridOf(packing, cellsAlongLongestEdge);
+    if (axis < 0 || axis > 2) throw InputError("voxeliseLayers: axis " + std::to_string(axis) + " is not 0, 1 or 2.");
+    const int layers = grid.cells[axis];
+    if (count < 1 || count > layers)
+        throw InputError("voxeliseLayers: " + std::to_string(count) + " layers of a grid of " + std::to_string(layers) + ".");
+    // Per axis, the out index of each of the whole grid's indices (-1: not among the layers).
+    std::array<std::vector<int>, 3> out;
+    for (int a = 0; a < 3; ++a) {
+        out[a].resize(static_cast<std::size_t>(grid.cells[a]));
+        for (int i = 0; i < grid.cells[a]; ++i) out[a][static_cast<std::size_t>(i)] = a == axis ? -1 : i;
+    }
+    for (int l = 0; l < count; ++l) out[axis][static_cast<std::size_t>(((firstLayer + l) % layers + layers) % layers)] = l;
+    const Box& box = packing.box;
+    const std::array<int, 3> whole = grid.cells;
+    grid.cells[axis] = count;
     grid.solid.assign(grid.cellCount(), 0);
     const double h = grid.spacing;
     for (const Sphere& sphere : packing.spheres) {
         forEachImage(box, sphere, [&](const Vec3& c, double r) {
-            const auto rx = cellRange(c.x, r, h, grid.cells[0]);
-            const auto ry = cellRange(c.y, r, h, grid.cells[1]);
-            const auto rz = cellRange(c.z, r, h, grid.cells[2]);
+            const auto rx = cellRange(c.x, r, h, whole[0]);
+            const auto ry = cellRange(c.y, r, h, whole[1]);
+            const auto rz = cellRange(c.z, r, h, whole[2]);
             const double r2 = r * r;
             for (int k = rz[0]; k <= rz[1]; ++k) {
+                const int ok = out[2][static_cast<std::size_t>(k)];
+                if (ok < 0) continue;
                 const double dz = (k + 0.5) * h - c.z;
                 for (int j = ry[0]; j <= ry[1]; ++j) {
+                    const int oj = out[1][static_cast<std::size_t>(j)];
+                    if (oj < 0) continue;
                     const double dy = (j + 0.5) * h - c.y;
                     const double rest = r2 - dz * dz - dy * dy;
                     if (rest < 0) continue;
-                    std::size_t idx = grid.index(rx[0], j, k);
-                    for (int i = rx[0]; i <= rx[1]; ++i, ++idx) {
+                    for (int i = rx[0]; i <= rx[1]; ++i) {
+                        const int oi = out[0][static_cast<std::size_t>(i)];
                         const double dx = (i + 0.5) * h - c.x;
-                        if (dx * dx <= rest) grid.solid[idx] = 1;
+                        if (oi >= 0 && dx * dx <= rest) grid.solid[grid.index(oi, oj, ok)] = 1;
                     }
                 }
             }

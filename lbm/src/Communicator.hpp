@@ -41,9 +41,16 @@ struct Transfer {
     std::size_t sendBytes = 0;
     void* recv = nullptr;
     std::size_t recvBytes = 0;
+    int tag = 0; ///< tells apart two messages between the same two ranks in one exchange
 };
-/// All transfers at once (non-blocking sends and receives, then a wait for all).
+/// All transfers at once (non-blocking sends and receives, then a wait for all); a transfer
+/// with a null `send` only receives, one with a null `recv` only sends.
 void exchange(const std::vector<Transfer>& transfers);
+
+/// Every rank's `mine`, concatenated in rank order, on every rank.
+std::vector<std::int64_t> allGather(const std::vector<std::int64_t>& mine);
+/// The ranks of this run on this machine (those that share its memory), this one included.
+int ranksOnThisMachine();
 
 /// Every rank's `mine`, concatenated in rank order, on rank 0 (empty elsewhere).
 std::vector<double> gather(const std::vector<double>& mine);

@@ -117,12 +117,14 @@ void exchange(const std::vector<Transfer>& transfers)
     requests.reserve(2 * transfers.size());
     constexpr int tag = 17;
     for (const Transfer& t : transfers) {
+        if (!t.recv) continue;
         requests.emplace_back();
-        MPI_Irecv(t.recv, static_cast<int>(t.recvBytes), MPI_BYTE, t.rank, tag, MPI_COMM_WORLD, &requests.back());
+        MPI_Irecv(t.recv, static_cast<int>(t.recvBytes), MPI_BYTE, t.rank, tag + t.tag, MPI_COMM_WORLD, &requests.back());
     }
     for (const Transfer& t : transfers) {
+        if (!t.send) continue;
         requests.emplace_back();
-        MPI_Isend(t.send, static_cast<int>(t.sendBytes), MPI_BYTE, t.rank, tag, MPI_COMM_WORLD, &requests.back());
+        MPI_Isend(t.send, static_cast<int>(t.sendBytes), MPI_BYTE, t.rank, tag + t.tag, MPI_COMM_WORLD, &requests.back());
     }
     MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
 }
@@ -147,6 +149,29 @@ std::vector<T> gatherAs(const std::vector<T>& mine, MPI_Datatype type)
 
 } // namespace
 
+std::vector<std::int64_t> allGather(const std::vector<std::int64_t>& mine)
+{
+    if (worldSize_ == 1) return mine;
+    const int count = static_cast<int>(mine.size());
+    std::vector<int> counts(static_cast<std::size_t>(worldSize_)), offsets(static_cast<std::size_t>(worldSize_), 0);
+    MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
+    for (std::size_t r = 1; r < counts.size(); ++r) offsets[r] = offsets[r - 1] + counts[r - 1];
+    std::vector<std::int64_t> all(static_cast<std::size_t>(offsets.back() + counts.back()));
+    MPI_Allgatherv(mine.data(), count, MPI_INT64_T, all.data(), counts.data(), offsets.data(), MPI_INT64_T, MPI_COMM_WORLD);
+    return all;
+}
+
+int ranksOnThisMachine()
+{
+    if (worldSize_ == 1) return 1;
+    MPI_Comm machine = MPI_COMM_NULL;
+    MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, worldRank_, MPI_INFO_NULL, &machine);
+    int ranks = 1;
+    MPI_Comm_size(machine, &ranks);
+    MPI_Comm_free(&machine);
+    return ranks;
+}
+
 std::vector<double> gather(const std::vector<double>& mine) { return gatherAs(mine, MPI_DOUBLE); }
 std::vector<std::int64_t> gather(const std::vector<std::int64_t>& mine) { return gatherAs(mine, MPI_INT64_T); }
 
@@ -157,6 +182,8 @@ void sum(std::uint64_t*, std::size_t) {}
 double max(double v) { return v; }
 bool any(bool v) { return v; }
 void exchange(const std::vector<Transfer>&) {}
+std::vector<std::int64_t> allGather(const std::vector<std::int64_t>& mine) { return mine; }
+int ranksOnThisMachine() { return 1; }
 std::vector<double> gather(const std::vector<double>& mine) { return mine; }
 std::vector<std::int64_t> gather(const std::vector<std::int64_t>& mine) { return mine; }
 

@@ -23,6 +23,8 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <functional>
+#include <stdexcept>
 #include <cmath>
 #include <string>
 #include <string_view>
@@ -31,22 +33,111 @@ namespace packfoam::lbm {
 
 namespace {
 
-/// Hydraulic diameter 6 V_solid / S of a voxel image in cells (S from the fluid-solid faces);
-/// d32 for spheres. nullopt without solid.
-std::optional<double> imageDiameter(const VoxelGrid& grid)
+/// Whether cell `p` of `grid` is one of this rank's own (all on one rank; a window's own layers).
+bool ownCell(const std::array<int, 3>& p, const std::optional<LatticeWindow>& window)
 {
-    std::size_t faces = 0, solid = 0;
+    return !window || (p[static_cast<std::size_t>(window->axis)] >= window->own[0] &&
+                       p[static_cast<std::size_t>(window->axis)] < window->own[1]);
+}
+
+/// Hydraulic diameter 6 V_solid / S of a voxel image in cells (S from the fluid-solid faces
+/// inside the box, none counted across its faces); d32 for spheres. nullopt without solid.
+/// Summed over the ranks' own cells on a window (the halo above stands in for the next rank's).
+std::optional<double> imageDiameter(const VoxelGrid& grid, const std::optional<LatticeWindow>& window)
+{
+    std::array<std::uint64_t, 2> count{0, 0}; // faces, solid
+    const std::array<int, 3> whole = window ? window->wholeCells : grid.cells;
     for (int k = 0; k < grid.cells[2]; ++k)
         for (int j = 0; j < grid.cells[1]; ++j)
             for (int i = 0; i < grid.cells[0]; ++i) {
+                std::array<int, 3> p{i, j, k};
+                if (!ownCell(p, window)) continue;
                 const std::uint8_t s = grid.solid[grid.index(i, j, k)];
-                solid += s;
-                if (i + 1 < grid.cells[0] && grid.solid[grid.index(i + 1, j, k)] != s) ++faces;
-                if (j + 1 < grid.cells[1] && grid.solid[grid.index(i, j + 1, k)] != s) ++faces;
-                if (k + 1 < grid.cells[2] && grid.solid[grid.index(i, j, k + 1)] != s) ++faces;
+                count[1] += s;
+                std::array<int, 3> at = p; // the whole grid's cell
+                if (window) at[static_cast<std::size_t>(window->axis)] = window->wholeLayer(at[static_cast<std::size_t>(window->axis)]);
+                for (std::size_t a = 0; a < 3; ++a) {
+                    if (at[a] + 1 >= whole[a]) continue;
+                    std::array<int, 3> n = p;
+                    ++n[a];
+                    if (grid.solid[grid.index(n[0], n[1], n[2])] != s) ++count[0];
+                }
             }
-    if (faces == 0 || solid == 0) return std::nullopt;
-    return 6.0 * static_cast<double>(solid) / static_cast<double>(faces);
+    comm::sum(count.data(), count.size());
+    if (count[0] == 0 || count[1] == 0) return std::nullopt;
+    return 6.0 * static_cast<double>(count[1]) / static_cast<double>(count[0]);
+}
+
+/// The cells and solid cells of the whole grid, from a rank's own cells summed over the ranks.
+VoxelCounts solidCounts(const VoxelGrid& grid, const std::optional<LatticeWindow>& window)
+{
+    std::array<std::uint64_t, 2> count{0, 0};
+    for (int k = 0; k < grid.cells[2]; ++k)
+        for (int j = 0; j < grid.cells[1]; ++j)
+            for (int i = 0; i < grid.cells[0]; ++i)
+                if (ownCell({i, j, k}, window)) {
+                    ++count[0];
+                    count[1] += grid.solid[grid.index(i, j, k)];
+                }
+    comm::sum(count.data(), count.size());
+    return {static_cast<std::size_t>(count[0]), static_cast<std::size_t>(count[1]), grid.spacing};
+}
+
+/// The axis a parallel run is cut along: the longer of the two normal to the flow (z on a tie),
+/// so that each slab spans the whole flow axis: its density planes, buffers and the loops of
+/// its pore clusters around a periodic flow axis stay within every rank.
+int decompositionAxis(const std::array<int, 3>& cells, int flow)
+{
+    int axis = -1;
+    for (int a = 2; a >= 0; --a)
+        if (a != flow && (axis < 0 || cells[static_cast<std::size_t>(a)] > cells[static_cast<std::size_t>(axis)])) axis = a;
+    return axis;
+}
+
+/// Layers [first, first + count) along an axis of a grid of `cells` (taken modulo its layers).
+using LayerSource = std::function<VoxelGrid(int first, int count)>;
+
+/// This rank's window of a solid of `cells` whose layers along `axis` `layersOf` gives: the fluid
+/// cells of every layer are counted first (each rank an equal share of the layers), the slabs
+/// are balanced on them, and the rank then takes its own layers and its halo. Collective.
+VoxelGrid windowOf(const std::array<int, 3>& cells, int axis, bool periodic, const LayerSource& layersOf,
+                   std::optional<LatticeWindow>& window)
+{
+    const auto a = static_cast<std::size_t>(axis);
+    const int layers = cells[a], ranks = comm::size(), rank = comm::rank();
+    const auto share = [&](int r) { return static_cast<int>(static_cast<long long>(layers) * r / ranks); };
+    std::vector<double> fluid(static_cast<std::size_t>(layers), 0.0);
+    if (share(rank + 1) > share(rank)) {
+        const VoxelGrid part = layersOf(share(rank), share(rank + 1) - share(rank));
+        for (int k = 0; k < part.cells[2]; ++k)
+            for (int j = 0; j < part.cells[1]; ++j)
+                for (int i = 0; i < part.cells[0]; ++i)
+                    if (!part.solid[part.index(i, j, k)])
+                        fluid[static_cast<std::size_t>(share(rank) + std::array<int, 3>{i, j, k}[a])] += 1;
+    }
+    comm::sum(fluid.data(), fluid.size());
+    window = sliceWindow(balancedSlabs(fluid, axis, ranks, rank), cells, periodic);
+    return layersOf(window->firstLayer, window->layerCount());
+}
+
+/// Layers of a whole grid along `axis`, as voxeliseLayers gives them of a packing.
+VoxelGrid cropLayers(const VoxelGrid& whole, int axis, int first, int count)
+{
+    const auto a = static_cast<std::size_t>(axis);
+    const int layers = whole.cells[a];
+    VoxelGrid out;
+    out.spacing = whole.spacing;
+    out.cells = whole.cells;
+    out.cells[a] = count;
+    out.solid.resize(out.cellCount());
+    for (int k = 0; k < out.cells[2]; ++k)
+        for (int j = 0; j < out.cells[1]; ++j)
+            for (int i = 0; i < out.cells[0]; ++i) {
+                std::array<int, 3> p{i, j, k};
+                p[a] = ((first + p[a]) % layers + layers) % layers;
+                out.solid[out.index(i, j, k)] = whole.solid[whole.index(p[0], p[1], p[2])];
+            }
+    return out;
 }
 
 /// Whether the pressure drive's buffers continue the sample: as lbmDict says, else where the
@@ -63,29 +154,29 @@ bool buffersContinueSample(const LbmSettings& s, const Packing* packing)
 /// are freed on return, before the lattice is allocated.
 bool keepConnectedPores(LatticeGeometry& geometry, int flow, PermeabilityResult& r)
 {
-    const PoreClusters clusters = findPoreClusters(geometry, flow);
-    r.porosity = clusters.porosity();
-    r.connectedPorosity = clusters.connectedPorosity();
-    r.isolatedPorosity = clusters.isolatedPorosity();
-    r.clusters = clusters.count();
-    r.percolatingClusters = clusters.percolatingCount();
+    const PoreSpaceSummary pores = keepPercolatingPores(geometry, flow);
+    r.porosity = pores.porosity;
+    r.connectedPorosity = pores.connectedPorosity;
+    r.isolatedPorosity = pores.isolatedPorosity;
+    r.clusters = pores.clusters;
+    r.percolatingClusters = pores.percolatingClusters;
     if (r.percolatingClusters == 0) {
         r.percolating = false;
-        r.note = "the pore space does not percolate along " + std::string(axisNames.name(flow)) + ": " +
-                 percolationFailure(clusters, geometry);
+        r.note = "the pore space does not percolate along " + std::string(axisNames.name(flow)) + ": " + pores.failure;
         r.permeability = 0;
         return false;
     }
-    removeIsolatedPores(geometry, clusters);
     return true;
 }
 
-/// Solves on a voxel grid; `packing` (may be null) gives the sphere surfaces and the d32.
-PermeabilityResult solveGrid(const VoxelGrid& grid, const Packing* packing, const LbmSettings& settings)
+/// Solves on a voxel grid (in a parallel run this rank's `window` of it); `packing` (may be null)
+/// gives the sphere surfaces and the d32.
+PermeabilityResult solveGrid(const VoxelGrid& grid, const Packing* packing, const LbmSettings& settings,
+                             const std::optional<LatticeWindow>& window = std::nullopt)
 {
     PermeabilityResult r;
     r.physDx = grid.spacing;
-    r.cells = grid.cells;
+    r.cells = window ? window->wholeCells : grid.cells;
     r.flowAxis = settings.solver.flowAxis;
     const Units units = Units::fromTau(grid.spacing, settings.solver.tau);
     if (packing && !packing->spheres.empty()) {
@@ -94,7 +185,7 @@ PermeabilityResult solveGrid(const VoxelGrid& grid, const Packing* packing, cons
             warning("the smallest sphere is " + formatNumber(across, 3) + " cells across at resolution " +
                     std::to_string(settings.resolution) + "; use a resolution that gives it at least 3 (better 10) cells.");
     }
-    checkSolvable(grid, packing, settings);
+    checkSolvable(solidCounts(grid, window), packing, settings);
     const int flow = settings.solver.flowAxis;
     const bool pressure = settings.solver.drive == Drive::Pressure;
     SolverSettings solver = settings.solver;
@@ -111,6 +202,12 @@ PermeabilityResult solveGrid(const VoxelGrid& grid, const Packing* packing, cons
         warning("the packing is not periodic along " + std::string(axisNames.name(flow)) +
                 "; the body-force drive joins its two end faces as if it were (drive pressure does not).");
     LatticeGeometry geometry = LatticeGeometry::fromVoxels(grid, periodic);
+    if (window) {
+        if (window->axis == flow || window->wholePeriodic != periodic[static_cast<std::size_t>(window->axis)])
+            throw std::logic_error("solveGrid: the window is not cut for this run.");
+        geometry.window = window;
+        geometry.periodic[static_cast<std::size_t>(window->axis)] = false; // its halo layers stand in
+    }
     if (!keepConnectedPores(geometry, flow, r)) return r;
     if (packing && settings.interpolation) {
         geometry.wallCuts = computeWallCuts(*packing, geometry, grid.spacing);
@@ -119,8 +216,8 @@ PermeabilityResult solveGrid(const VoxelGrid& grid, const Packing* packing, cons
     const double nu = units.latticeNu;
     double d = 0;
     if (packing) d = units.latticeLength(sauterDiameter(*packing));
-    else if (auto dh = imageDiameter(grid)) d = *dh;
-    if (d <= 0) d = *std::min_element(grid.cells.begin(), grid.cells.end());
+    else if (auto dh = imageDiameter(grid, window)) d = *dh;
+    if (d <= 0) d = *std::min_element(r.cells.begin(), r.cells.end());
     if (settings.latticeForce) {
         solver.force = *settings.latticeForce;
     } else {
@@ -181,10 +278,14 @@ bool PermeabilityTensorResult::interrupted() const
 
 namespace {
 
+/// The grid of a run along `axis`: the whole grid, or in a parallel run this rank's window of it
+/// (cut normal to that axis).
+using GridAlong = std::function<std::pair<const VoxelGrid*, std::optional<LatticeWindow>>(int axis)>;
+
 /// The run along each axis on the one voxel grid, each set up as a run along that axis alone
 /// (solveGrid: periodicity, density planes, wall cuts), and the tensor of their columns. Stops
 /// after a run that was interrupted: the later axes are not run and the tensor stays empty.
-PermeabilityTensorResult solveTensor(const VoxelGrid& grid, const Packing* packing, const LbmSettings& settings)
+PermeabilityTensorResult solveTensor(const GridAlong& gridAlong, const Packing* packing, const LbmSettings& settings)
 {
     PermeabilityTensorResult t;
     Matrix3 k{};
@@ -193,7 +294,8 @@ PermeabilityTensorResult solveTensor(const VoxelGrid& grid, const Packing* packi
         along.allAxes = false;
         along.solver.flowAxis = j;
         if (settings.solver.progress) info("flowDirection all: the run driven along " + std::string(axisNames.name(j)));
-        t.axes[j] = solveGrid(grid, packing, along);
+        const auto [grid, window] = gridAlong(j);
+        t.axes[j] = solveGrid(*grid, packing, along, window);
         if (t.axes[j].lattice.interrupted) return t;
         for (int i = 0; i < 3; ++i) k[i][j] = t.axes[j].tensorColumn[i];
     }
@@ -205,12 +307,13 @@ PermeabilityTensorResult solveTensor(const VoxelGrid& grid, const Packing* packi
 
 PermeabilityTensorResult computePermeabilityTensor(const Packing& packing, const LbmSettings& settings)
 {
-    return solveTensor(voxelise(packing, settings.resolution), &packing, settings);
+    const VoxelGrid grid = voxelise(packing, settings.resolution);
+    return solveTensor([&](int) { return std::pair{&grid, std::optional<LatticeWindow>{}}; }, &packing, settings);
 }
 
 PermeabilityTensorResult computePermeabilityTensor(const VoxelGrid& image, const LbmSettings& settings)
 {
-    return solveTensor(image, nullptr, settings);
+    return solveTensor([&](int) { return std::pair{&image, std::optional<LatticeWindow>{}}; }, nullptr, settings);
 }
 
 namespace {
@@ -219,7 +322,8 @@ namespace {
 /// close the interpolated links).
 struct Solid {
     std::optional<Packing> packing;
-    VoxelGrid grid;
+    VoxelGrid grid;                      ///< the whole grid, or in a parallel run this rank's window of it
+    std::optional<LatticeWindow> window; ///< which part of the whole grid `grid` is (parallel runs)
     MemoryEstimate memory; ///< checked before the lattice is allocated (Preflight.hpp)
 };
 
@@ -227,9 +331,14 @@ std::string word(std::string_view w) { return std::string(w); }
 
 /// Reads the image, voxelises the surface or reads and voxelises the packing, and says so.
 /// Each is refused before allocating when its lattice would not fit in memory (Preflight.hpp).
+/// In a parallel run each rank keeps its window of the grid, cut normal to the flow: a packing
+/// is voxelised layer by layer, so no rank ever holds the whole grid; an image or a surface is
+/// read or voxelised whole by every rank, cut, and the whole grid released.
 Solid readSolid(const CaseOptions& options, const Dictionary& dict, const LbmSettings& settings,
                 const SurfaceVoxeliser& voxeliseSurface, bool restart)
 {
+    const int flow = settings.solver.flowAxis;
+    const bool periodicSides = !settings.wallSides; // the window's axis is one of the sides
     const auto inCase = [&](const std::filesystem::path& p) { return p.is_absolute() ? p : options.caseDir / p; };
     const std::string collision = word(collisionNames.name(settings.solver.collision)) + " tau " +
                                   formatNumber(settings.solver.tau) + ", " + word(precisionNames.name(settings.solver.precision));
@@ -243,6 +352,12 @@ Solid readSolid(const CaseOptions& options, const Dictionary& dict, const LbmSet
         info("lbmPermeability: image " + file.string() + ", " + std::to_string(grid.cells[0]) + " x " +
              std::to_string(grid.cells[1]) + " x " + std::to_string(grid.cells[2]) + " voxels of " +
              formatNumber(grid.spacing, 4) + " m, " + collision);
+        if (comm::distributed()) {
+            const VoxelGrid whole = std::move(grid);
+            grid = windowOf(whole.cells, decompositionAxis(whole.cells, flow), periodicSides,
+                            [&](int first, int count) { return cropLayers(whole, decompositionAxis(whole.cells, flow), first, count); },
+                            solid.window);
+        }
     } else if (settings.surface) {
         const std::filesystem::path file = inCase(*settings.surface);
         if (!voxeliseSurface)
@@ -255,10 +370,24 @@ Solid readSolid(const CaseOptions& options, const Dictionary& dict, const LbmSet
         info("lbmPermeability: surface " + file.string() + ", " + std::to_string(grid.cells[0]) + " x " +
              std::to_string(grid.cells[1]) + " x " + std::to_string(grid.cells[2]) + " voxels of " +
              formatNumber(grid.spacing, 4) + " m, porosity " + formatNumber(grid.porosity(), 4) + ", " + collision + drive);
+        if (comm::distributed()) {
+            const VoxelGrid whole = std::move(grid);
+            grid = windowOf(whole.cells, decompositionAxis(whole.cells, flow), periodicSides,
+                            [&](int first, int count) { return cropLayers(whole, decompositionAxis(whole.cells, flow), first, count); },
+                            solid.window);
+        }
     } else {
         solid.packing = readPackingCsv(inCase(settings.packing));
         solid.memory = checkPackingMemory(*solid.packing, settings, dict, restart);
-        grid = voxelise(*solid.packing, settings.resolution);
+        if (comm::distributed()) {
+            const auto cells = gridCells(solid.packing->box.length, settings.resolution);
+            const int axis = decompositionAxis(cells, flow);
+            grid = windowOf(cells, axis, periodicSides,
+                            [&](int first, int count) { return voxeliseLayers(*solid.packing, settings.resolution, axis, first, count); },
+                            solid.window);
+        } else {
+            grid = voxelise(*solid.packing, settings.resolution);
+        }
         info("lbmPermeability: " + std::to_string(solid.packing->spheres.size()) + " spheres, resolution " +
              std::to_string(settings.resolution) + ", " + collision + drive + ", boundary " +
              word(boundaryNames.name(settings.interpolation)));
@@ -355,19 +484,31 @@ void checkRestartRanks(const std::filesystem::path& out, const std::filesystem::
 
 /// flowDirection all: the three runs, their fields (fields-x.vti, ...) and permeability.json;
 /// nothing is written when a run is interrupted.
-RunOutcome runTensor(const CaseOptions& options, const Dictionary& dict, LbmSettings settings, const Solid& solid)
+RunOutcome runTensor(const CaseOptions& options, const Dictionary& dict, LbmSettings settings, const Solid& solid,
+                     const SurfaceVoxeliser& voxeliseSurface)
 {
     const VoxelGrid& grid = solid.grid;
     const Packing* packing = solid.packing ? &*solid.packing : nullptr;
     for (int a = 0; a < 3; ++a) {
         LbmSettings along = settings;
         along.solver.flowAxis = a;
-        checkSolvable(grid, packing, along, &dict);
+        checkSolvable(solidCounts(grid, solid.window), packing, along, &dict);
     }
+    // On N ranks each axis's run has its own window, cut normal to it: the solid is read again
+    // for an axis whose cut is not that of `solid` (read for the flow along x).
+    Solid current;
+    const GridAlong gridAlong = [&](int axis) -> std::pair<const VoxelGrid*, std::optional<LatticeWindow>> {
+        if (!solid.window || decompositionAxis(solid.window->wholeCells, axis) == solid.window->axis)
+            return {&grid, solid.window};
+        LbmSettings along = settings;
+        along.solver.flowAxis = axis;
+        current = readSolid(options, dict, along, voxeliseSurface, false);
+        return {&current.grid, current.window};
+    };
     const std::filesystem::path out = options.caseDir / "postProcessing" / "lbmPermeability";
     const InterruptGuard guard;
     settings.solver.stopRequested = [] { return stopWasRequested(); };
-    const PermeabilityTensorResult result = solveTensor(grid, packing, settings);
+    const PermeabilityTensorResult result = solveTensor(gridAlong, packing, settings);
     for (const PermeabilityResult& r : result.axes) {
         warnUnlessConverged(r, std::nullopt);
         if (r.lattice.interrupted) break; // the later axes did not run
@@ -399,10 +540,10 @@ RunOutcome runLbmPermeability(const CaseOptions& options, bool restart, const Su
                                    "(Ctrl-C stops it without writing a result). Run it again without -restart, or run the "
                                    "axes one at a time with flowDirection x, y and z, each of which -restart continues.");
     const Solid solid = readSolid(options, dict, settings, voxeliseSurface, restart);
-    if (settings.allAxes) return runTensor(options, dict, settings, solid);
+    if (settings.allAxes) return runTensor(options, dict, settings, solid, voxeliseSurface);
     const VoxelGrid& grid = solid.grid;
     const Packing* packing = solid.packing ? &*solid.packing : nullptr;
-    checkSolvable(grid, packing, settings, &dict);
+    checkSolvable(solidCounts(grid, solid.window), packing, settings, &dict);
     const std::filesystem::path out = options.caseDir / "postProcessing" / "lbmPermeability";
     const std::filesystem::path checkpoint = checkpointFile(out);
     const bool periodicAlongFlow = buffersContinueSample(settings, packing);
@@ -415,7 +556,7 @@ RunOutcome runLbmPermeability(const CaseOptions& options, bool restart, const Su
     }
     const InterruptGuard guard;
     settings.solver.stopRequested = [] { return stopWasRequested(); };
-    const PermeabilityResult result = solveGrid(grid, packing, settings);
+    const PermeabilityResult result = solveGrid(grid, packing, settings, solid.window);
     warnUnlessConverged(result, checkpoint);
     if (result.lattice.interrupted) writeCheckpoint(checkpoint, key, *result.lattice.restart); // each rank its own
     if (result.lattice.converged) std::filesystem::remove(checkpoint);

@@ -1,6 +1,7 @@
 // Refusals before the run and the lattice's memory estimate (see Preflight.hpp).
 #include "packfoam/lbm/Preflight.hpp"
 
+#include "Communicator.hpp"
 #include "packfoam/core/Error.hpp"
 #include "packfoam/core/Log.hpp"
 
@@ -67,9 +68,13 @@ std::string memoryFix(const Vec3& length, std::array<int, 3> cells, double fluid
 
 void checkSolvable(const VoxelGrid& grid, const Packing* packing, const LbmSettings& s, const Dictionary* dict)
 {
-    const std::size_t cells = grid.cellCount();
-    const std::size_t solid = static_cast<std::size_t>(std::count_if(grid.solid.begin(), grid.solid.end(),
-                                                                     [](std::uint8_t v) { return v != 0; }));
+    const auto solid = static_cast<std::size_t>(std::count_if(grid.solid.begin(), grid.solid.end(), [](std::uint8_t v) { return v != 0; }));
+    checkSolvable(VoxelCounts{grid.cellCount(), solid, grid.spacing}, packing, s, dict);
+}
+
+void checkSolvable(const VoxelCounts& counts, const Packing* packing, const LbmSettings& s, const Dictionary* dict)
+{
+    const std::size_t cells = counts.cells, solid = counts.solid;
     const std::string flow = axisName(s.solver.flowAxis);
     if (s.sampleBuffers.value_or(false) && packing &&
         !packing->box.periodic[static_cast<std::size_t>(s.solver.flowAxis)])
@@ -91,9 +96,9 @@ void checkSolvable(const VoxelGrid& grid, const Packing* packing, const LbmSetti
         const double longest = std::max({packing->box.length.x, packing->box.length.y, packing->box.length.z});
         const int needed = static_cast<int>(std::ceil(3.0 * longest / (2.0 * rMin)));
         throw InputError(at(dict, "resolution") + "resolution " + std::to_string(s.resolution) + " gives cells of " +
-                         formatNumber(grid.spacing, 4) + " m, and none of the " + std::to_string(packing->spheres.size()) +
+                         formatNumber(counts.spacing, 4) + " m, and none of the " + std::to_string(packing->spheres.size()) +
                          " spheres (largest radius " + formatNumber(rMax, 4) + " m, " +
-                         formatNumber(2 * rMax / grid.spacing, 3) +
+                         formatNumber(2 * rMax / counts.spacing, 3) +
                          " cells across) covers a cell centre: the solid vanishes at this resolution and the run would "
                          "measure the empty box, not the packing. Raise resolution to at least " + std::to_string(needed) +
                          " (3 cells across the smallest sphere; 10 or more for a few per cent)" +
@@ -175,6 +180,24 @@ MemoryEstimate estimateLatticeMemory(std::array<int, 3> cells, double fluidFract
     return e;
 }
 
+namespace {
+
+/// What the ranks of a parallel run on this machine take of the whole run's estimate: each rank
+/// holds its slab, about 1/N of the lattice, and the machine's memory is shared by its ranks.
+MemoryEstimate onThisMachine(const MemoryEstimate& e)
+{
+    if (!comm::distributed()) return e;
+    const double share = static_cast<double>(comm::ranksOnThisMachine()) / comm::size();
+    MemoryEstimate out;
+    for (const MemoryItem& item : e.items)
+        out.add(item.what + " (" + std::to_string(comm::ranksOnThisMachine()) + " of " + std::to_string(comm::size()) +
+                    " ranks' share)",
+                item.bytes * share);
+    return out;
+}
+
+} // namespace
+
 MemoryEstimate checkPackingMemory(const Packing& packing, const LbmSettings& s, const Dictionary& dict, bool restart)
 {
     const auto cells = gridCells(packing.box.length, s.resolution);
@@ -191,7 +214,7 @@ MemoryEstimate checkPackingMemory(const Packing& packing, const LbmSettings& s, 
     const double fluid = std::clamp(1 - packing.volumeFraction(), 0.0, 1.0);
     const MemoryEstimate e = estimateLatticeMemory(cells, fluid, cutLinks, s, restart);
     if (const auto available = availableMemory())
-        checkMemory(e, *available, keyWhere(dict, "resolution"),
+        checkMemory(onThisMachine(e), *available, keyWhere(dict, "resolution"),
                     "lbmPermeability: resolution " + std::to_string(s.resolution) + " (" + std::to_string(cells[0]) + " x " +
                         std::to_string(cells[1]) + " x " + std::to_string(cells[2]) + " cells, " + std::string(precisionNames.name(s.solver.precision)) + ")",
                     memoryFix(packing.box.length, cells, fluid, cutLinks, true, s, restart, available->bytes));
@@ -203,7 +226,7 @@ MemoryEstimate checkBoxMemory(const Vec3& length, std::array<int, 3> cells, doub
 {
     const MemoryEstimate e = estimateLatticeMemory(cells, fluidFraction, 0, s, restart);
     if (const auto available = availableMemory())
-        checkMemory(e, *available, keyWhere(dict, scalable ? "resolution" : "image"),
+        checkMemory(onThisMachine(e), *available, keyWhere(dict, scalable ? "resolution" : "image"),
                     std::string("lbmPermeability: ") + (scalable ? "resolution " + std::to_string(s.resolution) : "the image") +
                         " (" + std::to_string(cells[0]) + " x " + std::to_string(cells[1]) + " x " + std::to_string(cells[2]) +
                         " cells, " + std::string(precisionNames.name(s.solver.precision)) + ")",

@@ -62,6 +62,7 @@ LatticeGeometry withBuffers(const LatticeGeometry& g, int axis, int buffer)
 {
     LatticeGeometry out = g;
     out.cells[axis] += 2 * buffer;
+    if (out.window) out.window->wholeCells[static_cast<std::size_t>(axis)] += 2 * buffer; // a window is cut normal to the flow
     out.solid.assign(out.cellCount(), 0);
     const int length = g.cells[axis];
     const auto at = [&](std::array<int, 3> p, int layer) {
@@ -352,14 +353,14 @@ LatticeSolution solveLatticePermeability(const LatticeGeometry& input, const Sol
     if (buffered) {
         std::vector<std::int32_t> own;
         if (distributed) own.assign(lattice->cellOfNode().begin(), lattice->cellOfNode().begin() + static_cast<std::ptrdiff_t>(lattice->nodeCount()));
-        sample.emplace(geometry, s.flowAxis, s.buffer, input.cells[s.flowAxis], input.cellCount(), distributed ? &own : nullptr);
+        sample.emplace(geometry, s.flowAxis, s.buffer, input.cells[s.flowAxis], input.wholeCellCount(), distributed ? &own : nullptr);
         out.planes = {0, double(input.cells[s.flowAxis])};
         out.bufferCells = s.buffer;
         out.periodicBuffers = periodicBuffers;
     } else if (pressure) {
         out.planes = {0, length};
     }
-    const Measure measuring{s, drho, length, static_cast<double>(geometry.cellCount()), nu, sample};
+    const Measure measuring{s, drho, length, static_cast<double>(geometry.wholeCellCount()), nu, sample};
     const long firstStep = out.steps;
     double stepSeconds = 0;
     auto lastReport = start;
@@ -400,7 +401,8 @@ LatticeSolution solveLatticePermeability(const LatticeGeometry& input, const Sol
         kernel->fields(out.velocity, out.density);
         std::vector<std::int64_t> cells;
         if (distributed)
-            for (std::size_t n = 0; n < kernel->nodeCount(); ++n) cells.push_back(lattice->cellOfNode()[n]);
+            for (std::size_t n = 0; n < kernel->nodeCount(); ++n)
+                cells.push_back(static_cast<std::int64_t>(geometry.wholeCell(static_cast<std::size_t>(lattice->cellOfNode()[n]))));
         if (sample) {
             sample->keepSample(out.velocity, 3);
             sample->keepSample(out.density, 1);

@@ -261,7 +261,7 @@ LatticeGeometry porous()
 
 } // namespace
 
-TEST(SlabDecomposition, BalancesFluidAndKeepsEveryRankALayer)
+TEST(SlabDecomposition, BalancesFluidAndKeepsEveryRankTwoLayers)
 {
     auto g = porous();
     for (std::size_t c = 0; c < g.cellCount(); ++c) // the upper half is solid but for one column
@@ -270,11 +270,52 @@ TEST(SlabDecomposition, BalancesFluidAndKeepsEveryRankALayer)
     ASSERT_EQ(d.start.size(), 4u);
     EXPECT_EQ(d.start.front(), 0);
     EXPECT_EQ(d.start.back(), 9);
-    for (int r = 0; r < 3; ++r) EXPECT_LT(d.start[r], d.start[r + 1]);
+    for (int r = 0; r < 3; ++r) EXPECT_GE(d.start[r + 1] - d.start[r], 2) << r;
     EXPECT_LE(d.start[2], 5); // the fluid is in the lower half: two of three ranks there
     EXPECT_EQ(d.owner(0), 0);
     EXPECT_EQ(d.owner(8), 2);
     EXPECT_THROW(balancedSlabs(g, 2, 10, 0), InputError);
+    EXPECT_THROW(balancedSlabs(g, 2, 5, 0), InputError); // 9 layers hold four slabs of two
+    EXPECT_NO_THROW(balancedSlabs(g, 2, 4, 3));
+}
+
+TEST(LatticeWindow, HoldsItsSlabAndOneHaloLayerEachSideThatExists)
+{
+    const auto g = porous(); // periodic along x and z, walled along y
+    SlabDecomposition d;
+    d.axis = 2;
+    d.start = {0, 3, 6, 9};
+    for (int r = 0; r < 3; ++r) {
+        d.rank = r;
+        const LatticeWindow w = sliceWindow(d, g.cells, true);
+        EXPECT_EQ(w.firstLayer, d.start[r] - 1);
+        EXPECT_EQ(w.own[0], 1);
+        EXPECT_EQ(w.own[1], 4);
+        EXPECT_EQ(w.layerCount(), 5);
+        EXPECT_EQ(w.below, (r + 2) % 3);
+        EXPECT_EQ(w.above, (r + 1) % 3);
+        const LatticeGeometry part = cropToWindow(g, w);
+        EXPECT_FALSE(part.periodic[2]);
+        EXPECT_EQ(part.wholeCells(), g.cells);
+        for (std::size_t c = 0; c < part.cellCount(); ++c) EXPECT_EQ(part.solid[c], g.solid[part.wholeCell(c)]);
+        EXPECT_EQ(part.coordinates(0)[2], 0);
+        EXPECT_EQ(g.coordinates(part.wholeCell(0))[2], (d.start[r] + 8) % 9); // rank 0's lower halo is layer 8
+    }
+    d.axis = 1; // walled: the end slabs have no halo beyond the box
+    d.start = {0, 2, 5};
+    d.rank = 0;
+    LatticeWindow w = sliceWindow(d, g.cells, false);
+    EXPECT_EQ(w.firstLayer, 0);
+    EXPECT_EQ(w.below, -1);
+    EXPECT_EQ(w.above, 1);
+    EXPECT_EQ(w.layerCount(), 3);
+    d.rank = 1;
+    w = sliceWindow(d, g.cells, false);
+    EXPECT_EQ(w.firstLayer, 1);
+    EXPECT_EQ(w.own[0], 1);
+    EXPECT_EQ(w.own[1], 4);
+    EXPECT_EQ(w.above, -1);
+    EXPECT_EQ(w.layerCount(), 4);
 }
 
 TEST(SlabDecomposition, HaloSlotsMatchAcrossRanks)
@@ -283,11 +324,12 @@ TEST(SlabDecomposition, HaloSlotsMatchAcrossRanks)
     // for the same cell and population; every AA target of an own node is an own or a ghost node.
     const auto g = porous();
     for (int ranks : {2, 3, 4}) {
-        for (int axis : {0, 2}) {
+        for (int axis : {0, 1, 2}) {
+            if (2 * ranks > g.cells[axis]) continue;
             std::vector<SparseLattice> lattices;
             std::size_t nodes = 0;
             for (int r = 0; r < ranks; ++r) {
-                lattices.emplace_back(g, balancedSlabs(g, axis, ranks, r));
+                lattices.emplace_back(cropToWindow(g, sliceWindow(balancedSlabs(g, axis, ranks, r), g.cells, g.periodic[axis])));
                 nodes += lattices.back().nodeCount();
             }
             EXPECT_EQ(nodes, g.fluidCount());
@@ -304,7 +346,8 @@ TEST(SlabDecomposition, HaloSlotsMatchAcrossRanks)
                     ASSERT_EQ(h.border.size(), back->ghost.size());
                     ASSERT_FALSE(h.border.empty());
                     for (std::size_t i = 0; i < h.border.size(); ++i) {
-                        EXPECT_EQ(mine.cellOfNode()[h.border[i].first], other.cellOfNode()[back->ghost[i].first]);
+                        EXPECT_EQ(mine.geometry().wholeCell(mine.cellOfNode()[h.border[i].first]),
+                                  other.geometry().wholeCell(other.cellOfNode()[back->ghost[i].first]));
                         EXPECT_EQ(h.border[i].second, back->ghost[i].second);
                         EXPECT_LT(static_cast<std::size_t>(h.border[i].first), mine.nodeCount());
                         EXPECT_GE(static_cast<std::size_t>(back->ghost[i].first), other.nodeCount());

@@ -6,6 +6,8 @@
 #include "packfoam/core/AtomicFile.hpp"
 #include "packfoam/core/Json.hpp"
 #include "packfoam/core/Packing.hpp"
+#include "packfoam/core/VoxelImage.hpp"
+#include "packfoam/core/Voxeliser.hpp"
 #include "packfoam/core/Executable.hpp"
 #include "packfoam/lbm/Parallel.hpp"
 
@@ -166,4 +168,83 @@ TEST_F(ParallelCase, AnUnstableRunStopsEveryRankWithOneError)
     EXPECT_EQ(errors, 1u) << log_;
     EXPECT_THAT(log_, HasSubstr("the flow left the Stokes regime"));
     EXPECT_FALSE(fs::exists(dir_ / "postProcessing/lbmPermeability/permeability.json"));
+}
+
+namespace {
+
+/// A 16^3 image (1 solid) whose pore clusters cross the slabs every way they can: a channel
+/// loop that percolates along x only through the periodic faces of x and of z (the slabs' own
+/// axis), with a dead end; a cavity through several slabs; a ring closed around y. Without
+/// `loop` the channel's way back is cut and nothing percolates.
+VoxelGrid crossingClusters(bool loop)
+{
+    VoxelGrid g;
+    g.cells = {16, 16, 16};
+    g.spacing = 1e-5;
+    g.solid.assign(g.cellCount(), 1);
+    const auto open = [&](std::array<int, 2> x, std::array<int, 2> y, std::array<int, 2> z) {
+        for (int k = z[0]; k <= z[1]; ++k)
+            for (int j = y[0]; j <= y[1]; ++j)
+                for (int i = x[0]; i <= x[1]; ++i) g.solid[g.index(i, j, k)] = 0;
+    };
+    open({0, 8}, {2, 3}, {0, 1});    // along x, low
+    open({7, 8}, {2, 3}, {0, 13});   // up
+    open({7, 15}, {2, 3}, {12, 13}); // along x, high
+    if (loop) open({14, 15}, {2, 3}, {12, 15}); // up to z = 15, on through z = 0 and x = 0
+    open({14, 15}, {2, 3}, {0, 1});
+    open({10, 11}, {4, 6}, {12, 13}); // a dead end of the loop
+    open({3, 5}, {7, 10}, {4, 11});   // a cavity
+    open({11, 12}, {0, 15}, {6, 7});  // a ring around y
+    return g;
+}
+
+} // namespace
+
+TEST_F(ParallelCase, PoreClustersJoinedAcrossSlabsAreTheSerialOnes)
+{
+    // The clusters are labelled per slab and joined over the ranks (with their periods along a
+    // periodic flow): the isolated ones are made solid alike, so the steps and k are the
+    // serial run's, and the porosities and cluster counts equal them exactly.
+    for (const std::string drive : {"bodyForce", "pressure"}) {
+        SCOPED_TRACE(drive);
+        writeMetaImage(dir_ / "constant/voxels.mhd", crossingClusters(true));
+        writeTextFile(dir_ / "system/lbmDict", "image \"constant/voxels.mhd\"; precision double; tolerance 1e-7; "
+                                               "maxSteps 20000; sides periodic; boundary halfway; conduction false; "
+                                               "writeFields false; flowDirection x; drive " + drive + ";\n");
+        ASSERT_EQ(run(0), 0) << log_;
+        const Json serial = result();
+        ASSERT_TRUE(serial["converged"].get<bool>()) << log_;
+        EXPECT_EQ(serial["clusters"].get<int>(), 3);
+        EXPECT_EQ(serial["percolatingClusters"].get<int>(), 1);
+        EXPECT_GT(serial["isolatedPorosity"].get<double>(), 0);
+        for (int ranks : {2, 3, 4}) {
+            SCOPED_TRACE(std::to_string(ranks) + " ranks");
+            fs::remove(dir_ / "postProcessing/lbmPermeability/permeability.json");
+            ASSERT_EQ(run(ranks), 0) << log_;
+            const Json parallel = result();
+            EXPECT_EQ(parallel["steps"].get<long>(), serial["steps"].get<long>());
+            EXPECT_NEAR(parallel["permeability"].get<double>() / serial["permeability"].get<double>(), 1.0, 1e-12);
+            for (const char* key : {"porosity", "connectedPorosity", "isolatedPorosity"})
+                EXPECT_EQ(parallel[key].get<double>(), serial[key].get<double>()) << key;
+            for (const char* key : {"clusters", "percolatingClusters", "fluidNodes"})
+                EXPECT_EQ(parallel[key].get<long>(), serial[key].get<long>()) << key;
+        }
+    }
+    // The loop cut: no cluster joins its own image along x (it still joins the planes x = 0 and
+    // 15, so the body force's periodic flow is the one to judge), on any number of ranks.
+    writeMetaImage(dir_ / "constant/voxels.mhd", crossingClusters(false));
+    writeTextFile(dir_ / "system/lbmDict", "image \"constant/voxels.mhd\"; sides periodic; conduction false; "
+                                           "writeFields false; flowDirection x; drive bodyForce;\n");
+    ASSERT_EQ(run(0), 0) << log_;
+    const Json serial = result();
+    EXPECT_EQ(serial["permeability"].get<double>(), 0.0);
+    for (int ranks : {2, 4}) {
+        SCOPED_TRACE(std::to_string(ranks) + " ranks");
+        fs::remove(dir_ / "postProcessing/lbmPermeability/permeability.json");
+        ASSERT_EQ(run(ranks), 0) << log_;
+        const Json parallel = result();
+        EXPECT_EQ(parallel["permeability"].get<double>(), 0.0);
+        EXPECT_EQ(parallel["note"].get<std::string>(), serial["note"].get<std::string>());
+        EXPECT_EQ(parallel["clusters"].get<long>(), serial["clusters"].get<long>());
+    }
 }

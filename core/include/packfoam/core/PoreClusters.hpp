@@ -31,6 +31,9 @@ struct PoreClusters {
     std::vector<std::size_t> size;           ///< per cluster: its cells
     std::vector<std::uint8_t> percolating;   ///< per cluster: 1 where it joins inlet and outlet
     std::vector<std::array<bool, 2>> touches; ///< per cluster: holds a cell of the first / last plane
+    /// Per cell where throughWrap: its displacement in periods along the axis from its cluster's
+    /// first cell (what joins clusters labelled apart, as a parallel run's slabs are); else empty.
+    std::vector<std::int32_t> period;
 
     std::size_t cellCount() const { return label.size(); }
     std::size_t count() const { return size.size(); }

@@ -44,6 +44,12 @@ struct VoxelGrid {
 /// Throws InputError when N < 1 or the grid would exceed 2^31 cells.
 VoxelGrid voxelise(const Packing& packing, int cellsAlongLongestEdge);
 
+/// Layers of the grid voxelise() gives, along `axis`: out layer l is that grid's layer
+/// (firstLayer + l) modulo its layers (firstLayer may be negative), `count` of them, each cell
+/// exactly as voxelise() labels it; what a parallel rank's part of the box is. Throws as
+/// voxelise() does, and InputError when count is not in [1, layers].
+VoxelGrid voxeliseLayers(const Packing& packing, int cellsAlongLongestEdge, int axis, int firstLayer, int count);
+
 /// Solid volume fraction of every cell of `grid`, estimated from supersample^3 regularly
 /// placed points per cell (union of spheres and their periodic images). supersample in [1, 6];
 /// 1 reproduces grid.solid. Throws InputError otherwise.

@@ -48,6 +48,31 @@ struct BoundaryLink {
     double rhoDev = 0;           ///< Pressure: density deviation of the face
 };
 
+/// A parallel rank's part of the lattice, a window of whole layers along `axis` (normal to the
+/// flow): local layer l is the whole lattice's layer firstLayer + l, taken modulo the whole
+/// lattice's layers where it wraps along `axis` (firstLayer may then be -1). The rank's own slab
+/// is the local layers [own[0], own[1]); the layer before it, when there is one, is a copy of
+/// rank `below`'s last layer, the layer after it of rank `above`'s first (-1: the box ends
+/// there). The window's geometry does not wrap along `axis` itself: its halo layers stand in.
+struct LatticeWindow {
+    int axis = 2;
+    std::array<int, 3> wholeCells{0, 0, 0};
+    bool wholePeriodic = false; ///< the whole lattice wraps along axis
+    int firstLayer = 0;
+    std::array<int, 2> own{0, 0};
+    int rank = 0;
+    int below = -1;
+    int above = -1;
+    /// The window's layers along axis: its own and its halo.
+    int layerCount() const { return own[1] + (above >= 0 ? 1 : 0); }
+    /// The whole lattice's layer of local layer `layer`.
+    int wholeLayer(int layer) const
+    {
+        const int n = wholeCells[axis];
+        return ((firstLayer + layer) % n + n) % n;
+    }
+};
+
 /// Cells and their solid flags; a link leaving the grid on a non-periodic axis hits a wall
 /// (halfway bounce-back at the box face) unless that face is a density plane.
 struct LatticeGeometry {
@@ -61,6 +86,9 @@ struct LatticeGeometry {
     WallInterpolation interpolation = WallInterpolation::Central;
     /// Density inlet/outlet on a non-periodic axis (pressure drive); nullopt = none.
     std::optional<PressurePlanes> pressurePlanes;
+    /// A parallel rank's window of the whole lattice (cells, solid and cuts are the window's);
+    /// nullopt: this is the whole lattice.
+    std::optional<LatticeWindow> window;
 
     /// From a voxel grid with the given periodic axes.
     static LatticeGeometry fromVoxels(const VoxelGrid& grid, std::array<bool, 3> periodic);
@@ -79,9 +107,17 @@ struct LatticeGeometry {
                    (static_cast<std::size_t>(j) + static_cast<std::size_t>(cells[1]) * static_cast<std::size_t>(k));
     }
     /// The cells of the whole lattice, of which a parallel rank may hold a window of layers.
-    std::array<int, 3> wholeCells() const { return cells; }
+    std::array<int, 3> wholeCells() const { return window ? window->wholeCells : cells; }
+    /// The whole lattice's cell count.
+    std::size_t wholeCellCount() const
+    {
+        const auto n = wholeCells();
+        return static_cast<std::size_t>(n[0]) * static_cast<std::size_t>(n[1]) * static_cast<std::size_t>(n[2]);
+    }
     /// The cell of the whole lattice (its linear index) that cell `cell` of this geometry is.
-    std::size_t wholeCell(std::size_t cell) const { return cell; }
+    std::size_t wholeCell(std::size_t cell) const;
+    /// The cells a process steps: the whole lattice, or a window's own layers.
+    bool isOwn(std::size_t cell) const;
     std::size_t fluidCount() const;
     double porosity() const { return static_cast<double>(fluidCount()) / static_cast<double>(cellCount()); }
     /// Linear index of the cell reached from (i,j,k) along c, wrapped on periodic axes;
@@ -131,9 +167,37 @@ struct SlabDecomposition {
     int owner(int layer) const;
 };
 
-/// Slabs along `axis` balanced by the fluid cells each holds (each at least one layer thick), for
-/// `ranks` ranks; InputError when the axis has fewer layers than ranks.
+/// Slabs along `axis` balanced by the fluid cells each holds, from the fluid cells of each
+/// layer along it, for `ranks` ranks; each slab is at least two layers thick (so that a window's
+/// two halo layers are different layers); InputError when the axis has fewer than 2 x ranks layers.
+SlabDecomposition balancedSlabs(const std::vector<double>& fluidPerLayer, int axis, int ranks, int rank);
+/// The same from a whole geometry's fluid cells.
 SlabDecomposition balancedSlabs(const LatticeGeometry& geometry, int axis, int ranks, int rank);
+
+/// The window of `slabs.rank` in a whole lattice of `wholeCells` (wrapping along the axis where
+/// `periodic`): its own slab and a halo layer on each side that exists.
+LatticeWindow sliceWindow(const SlabDecomposition& slabs, std::array<int, 3> wholeCells, bool periodic);
+/// The part of a whole geometry that a window holds (solid, wall cuts and density planes; the
+/// window's axis must not be the density planes' axis).
+LatticeGeometry cropToWindow(const LatticeGeometry& whole, const LatticeWindow& window);
+/// Exchanges a window's halo layers of `values` (one byte per cell of the window, cell order):
+/// each rank's first and last own layer go to the halo layers of the ranks below and above.
+/// Collective; nothing without a window.
+void exchangeHaloLayers(const LatticeGeometry& geometry, std::vector<std::uint8_t>& values);
+
+/// What the pore clusters of a run are, over the whole lattice (every rank's window joined).
+struct PoreSpaceSummary {
+    double porosity = 0, connectedPorosity = 0, isolatedPorosity = 0;
+    std::size_t clusters = 0, percolatingClusters = 0;
+    std::string failure; ///< why none percolates (percolationFailure), empty when one does
+};
+/// Labels the pore clusters of `geometry` along `axis` and makes the ones that carry no flow
+/// solid (removeIsolatedPores). On a window each rank labels its own layers, the clusters that
+/// D3Q19 links join across slab faces are merged over all ranks (with their displacements in
+/// periods along `axis`, so that a cluster that closes a loop around a periodic flow axis only
+/// through other ranks' slabs still percolates), and the halo layers take their owner's result.
+/// Collective on a window.
+PoreSpaceSummary keepPercolatingPores(LatticeGeometry& geometry, int axis);
 
 /// The populations a rank exchanges with one neighbouring rank each step: the AA slots (node,
 /// q) of its own border nodes that the neighbour's nodes read and write, and those of its ghost
@@ -146,13 +210,12 @@ struct HaloNeighbour {
 };
 
 /// Fluid nodes only: node n lives in cell cellOfNode[n]; nodeOfCell is -1 for solid cells.
-/// With a SlabDecomposition the nodes are those of the rank's slab (nodeCount(), in cell order),
-/// then the ghost nodes (ghostCount(), in cell order): the other ranks' fluid cells one link away,
-/// whose slots the kernel reads and writes but never steps.
+/// On a window (LatticeWindow) the nodes are those of the rank's own layers (nodeCount(), in cell
+/// order), then the ghost nodes (ghostCount(), in cell order): the other ranks' fluid cells of
+/// the halo layers one link away, whose slots the kernel reads and writes but never steps.
 class SparseLattice {
 public:
     explicit SparseLattice(const LatticeGeometry& geometry);
-    SparseLattice(const LatticeGeometry& geometry, const SlabDecomposition& slabs);
 
     const LatticeGeometry& geometry() const { return geometry_; }
     /// The nodes that are stepped (a rank's own).
@@ -179,7 +242,7 @@ public:
     std::vector<SpecialLink> specialLinks() const;
 
 private:
-    void buildHalo(const SlabDecomposition& slabs);
+    void buildHalo();
 
     LatticeGeometry geometry_;
     std::vector<std::int32_t> cellOfNode_;
@@ -188,9 +251,9 @@ private:
     std::vector<HaloNeighbour> halo_;
 };
 
-/// The lattice this process steps: every fluid cell on one rank; in a parallel run its slab
-/// along the decomposition axis (the longest, z on a tie), balanced by fluid cells, and the ghost
-/// nodes beyond it. Collective in a parallel run; InputError where a rank's slab holds no fluid.
+/// The lattice this process steps: every fluid cell on one rank; in a parallel run (where the
+/// geometry is the rank's window) its own layers and the ghost nodes beyond them. Collective in a
+/// parallel run; InputError where a rank's slab holds no fluid.
 SparseLattice rankLattice(const LatticeGeometry& geometry);
 
 } // namespace packfoam::lbm

@@ -22,6 +22,14 @@ namespace packfoam::lbm {
 /// names file:line of the key at fault.
 void checkSolvable(const VoxelGrid& grid, const Packing* packing, const LbmSettings& settings,
                    const Dictionary* dict = nullptr);
+/// A voxel grid's cells, its solid ones and their edge [m]: what checkSolvable judges (summed
+/// over the ranks of a parallel run, each of which holds a part of the grid).
+struct VoxelCounts {
+    std::size_t cells = 0, solid = 0;
+    double spacing = 0;
+};
+void checkSolvable(const VoxelCounts& counts, const Packing* packing, const LbmSettings& settings,
+                   const Dictionary* dict = nullptr);
 
 /// Bytes per fluid node of the fast kernel's populations and moves (docs/lbm.md, Kernels).
 double populationBytesPerNode(Precision precision);
