@@ -1,15 +1,14 @@
 # packfoam::lbm — voxelised packings on a D3Q19 lattice: collision operators, kernels,
 # bounce-back walls, body-force drive and Darcy permeability (its tensor's columns; the tensor
-# itself is core's), the conduction solve (Eigen's conjugate gradients) for the formation
+# itself is core's), the conduction solve (conjugate gradients, on each rank's slab) for the formation
 # factor; app lbmPermeability.
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 file(GLOB lbm_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(packfoam_lbm ${lbm_sources})
 add_library(packfoam::lbm ALIAS packfoam_lbm)
 target_include_directories(packfoam_lbm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(packfoam_lbm
   PUBLIC packfoam::core OpenMP::OpenMP_CXX
-  PRIVATE Eigen3::Eigen packfoam_warnings packfoam_native)
+  PRIVATE packfoam_warnings packfoam_native)
 # MPI (OpenMPI, etc/packages) for lbmPermeability -parallel; only src/Parallel.cpp includes it.
 # Without it the library builds for one rank and -parallel is refused.
 option(PACKFOAM_MPI "Build lbmPermeability -parallel with MPI" ON)

@@ -138,8 +138,8 @@ PermeabilityResult solveGrid(const VoxelGrid& grid, const Packing* packing, cons
     r.reynolds = r.lattice.superficialVelocity / r.connectedPorosity * d / nu;
     // After the flow, whose populations are released by now: the conduction solve's few doubles
     // per fluid cell stay below them, so the run's peak memory is the LBM's (Preflight.cpp).
-    // In a parallel run rank 0 alone solves it, on the geometry every rank holds.
-    if (settings.conduction && !r.lattice.interrupted && comm::rank() == 0) {
+    // In a parallel run every rank solves it on its own slab, and all get the same result.
+    if (settings.conduction && !r.lattice.interrupted) {
         ConductionSettings conduction;
         conduction.flowAxis = flow;
         r.conduction = solveConduction(geometry, conduction);

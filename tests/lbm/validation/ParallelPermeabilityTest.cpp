@@ -2,7 +2,9 @@
 // the exchange of lbm/src/AaKernel.cpp): `mpirun -np N lbmPermeability -parallel` on 2, 3 and 4
 // ranks (oversubscribed) takes the serial run's steps and gives its k to 1e-12 relative, with
 // every boundary of lbmDict and both drives; only the order of the sums over ranks differs.
-// Also: -parallel outside mpirun, and a restart on another rank count, are refused.
+// The conduction solve on the same ranks (lbm/src/Conduction.cpp) gives the serial formation
+// factor, periodic along the flow and between Dirichlet planes. Also: -parallel outside mpirun,
+// and a restart on another rank count, are refused.
 #include "packfoam/core/AtomicFile.hpp"
 #include "packfoam/core/Json.hpp"
 #include "packfoam/core/Packing.hpp"
@@ -17,6 +19,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
+#include <iostream>
 #include <sstream>
 #include <string>
 #include <tuple>
@@ -133,6 +137,47 @@ INSTANTIATE_TEST_SUITE_P(EveryBoundaryAndDrive, ParallelEquality,
                          ::testing::Combine(::testing::Values("cli", "bouzidi", "halfway"),
                                             ::testing::Values("pressure", "bodyForce")),
                          [](const auto& info) { return std::get<0>(info.param) + "_" + std::get<1>(info.param); });
+
+class ParallelConduction : public ParallelCase, public ::testing::WithParamInterface<std::string> {};
+
+TEST_P(ParallelConduction, RanksGiveTheSerialFormationFactor)
+{
+    // Along z, the axis the slabs are cut along, so that the current crosses every rank border:
+    // the body force's periodic potential with its jump across the wrap (between the last rank and
+    // the first), with side walls; the pressure drive without buffers, its Dirichlet planes on the
+    // first and the last rank, with periodic sides. The flow's own tolerance is loose: F does not
+    // depend on it.
+    const std::string drive = GetParam();
+    writeTextFile(dir_ / "system/lbmDict",
+                  "packing \"constant/packing.csv\"; resolution 20; precision double; tolerance 1e-3; checkInterval 20;\n"
+                  "writeFields false; conduction true; flowDirection z; drive " + drive +
+                      (drive == "pressure" ? "; buffer 0; sides periodic;\n" : "; sides wall;\n"));
+    ASSERT_EQ(run(0), 0) << log_;
+    const Json serial = result();
+    ASSERT_TRUE(serial["conductionConverged"].get<bool>()) << log_;
+    const double f = serial["formationFactor"].get<double>();
+    const long iterations = serial["conductionIterations"].get<long>();
+    ASSERT_GT(f, 1);
+    for (int ranks : {2, 3, 4}) {
+        SCOPED_TRACE(std::to_string(ranks) + " ranks");
+        fs::remove(dir_ / "postProcessing/lbmPermeability/permeability.json");
+        ASSERT_EQ(run(ranks), 0) << log_;
+        const Json parallel = result();
+        std::cout << drive << ", " << ranks << " ranks: F " << std::setprecision(15) << parallel["formationFactor"].get<double>()
+                  << " (serial " << f << "), " << parallel["conductionIterations"].get<long>() << " iterations (serial "
+                  << iterations << ")\n";
+        EXPECT_TRUE(parallel["conductionConverged"].get<bool>());
+        // Only the order of the dot products' sums over the ranks differs, which moves the
+        // iterates in their last bits; both runs stop below the same residual (1e-8), where F is
+        // settled to about 1e-10 (docs/lbm.md), and may cross it an iteration apart.
+        EXPECT_NEAR(parallel["formationFactor"].get<double>() / f, 1.0, 1e-9);
+        EXPECT_NEAR(parallel["archieExponent"].get<double>() / serial["archieExponent"].get<double>(), 1.0, 1e-9);
+        EXPECT_LE(std::abs(parallel["conductionIterations"].get<long>() - iterations), 2);
+        EXPECT_THAT(log_, HasSubstr("formation factor")) << log_;
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(PeriodicAndWalledFlow, ParallelConduction, ::testing::Values("bodyForce", "pressure"));
 
 TEST_F(ParallelCase, RefusesParallelOutsideMpirun)
 {

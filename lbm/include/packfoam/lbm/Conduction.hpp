@@ -1,7 +1,8 @@
 // Electrical conduction through the pore space of a lattice: Laplace's equation for the potential
 // in the fluid cells (cell-centred finite volumes, the solid an insulator) under a unit mean
-// gradient along the flow, solved by conjugate gradients; the formation factor F = sigma_fluid /
-// sigma_eff (Archie 1942), the electrical tortuosity (F eps)^(1/2) (Epstein 1989) and Archie's m.
+// gradient along the flow, solved by conjugate gradients (on each rank's slab in a parallel run);
+// the formation factor F = sigma_fluid / sigma_eff (Archie 1942), the electrical tortuosity
+// (F eps)^(1/2) (Epstein 1989) and Archie's m.
 #pragma once
 
 #include "packfoam/lbm/Lattice.hpp"
@@ -16,7 +17,7 @@ struct ConductionSettings {
     /// residual (periodic: it is the solution's energy, quadratic in its error): at 1e-8 it is
     /// settled to 1e-10 (the sphere array at 48^3, periodic and walled; 128^3 periodic).
     double tolerance = 1e-8;
-    /// Iteration cap; nullopt = 20 times the cell count along the longest axis, plus 1000.
+    /// Iteration cap; nullopt = 20 times the whole lattice's cell count along its longest axis, plus 1000.
     std::optional<long> maxIterations;
 };
 
@@ -32,23 +33,25 @@ struct ConductionResult {
     /// Archie's cementation exponent m = -ln F / ln eps; nullopt without solid (eps = 1).
     std::optional<double> archieExponent;
     double porosity = 0;
-    long iterations = 0;
+    long iterations = 0;             ///< conjugate-gradient iterations (products A p) taken
     double relativeResidual = 0;     ///< |b - A psi| / |b| at the end
     bool converged = false;
-    double wallTime = 0;             ///< [s]
+    double wallTime = 0;             ///< [s], the slowest rank's
 };
 
 /// Bytes per fluid cell the solve holds at its peak: the conjugate-gradient vectors (solution,
-/// right-hand side, residual, search direction, preconditioned residual, product, inverse
-/// diagonal: 7 doubles) and the six face neighbours (int32).
-inline constexpr double conductionBytesPerFluidCell = 7 * 8 + 6 * 4;
+/// residual, search direction, product, inverse diagonal: 5 doubles; the right-hand side is the
+/// first residual and the preconditioned residual is formed where it is used) and the six face
+/// neighbours (int32). A rank's ghost nodes add a solution and a search direction each.
+inline constexpr double conductionBytesPerFluidCell = 5 * 8 + 6 * 4;
 
 /// Solves the conduction problem on `geometry`'s fluid cells. Along the flow axis: a periodic
 /// potential with the jump phi(x + L) = phi(x) - L where geometry.periodic says so, else
 /// Dirichlet planes phi = L and 0 on the inlet and outlet faces; the other axes are periodic or
-/// insulating walls as geometry.periodic says. Throws InputError without a fluid cell and
-/// NumericalError on a non-finite result; a run that does not reach the tolerance returns
-/// converged false.
+/// insulating walls as geometry.periodic says. Collective in a parallel run: each rank solves on
+/// the nodes of rankLattice(geometry), its own slab, and every rank returns the same result (the
+/// sums over the ranks decide it). Throws InputError without a fluid cell and NumericalError on
+/// a non-finite result; a run that does not reach the tolerance returns converged false.
 ConductionResult solveConduction(const LatticeGeometry& geometry, const ConductionSettings& settings);
 
 } // namespace packfoam::lbm
