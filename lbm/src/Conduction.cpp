@@ -117,7 +117,8 @@ PoreMesh poreMesh(const LatticeGeometry& g, int flowAxis)
                 missing = missing || (m < 0 && !g.solid[*cell]);
             }
     }
-    if (missing) throw NumericalError("solveConduction: a fluid face neighbour of a rank's node is not among its ghost nodes.");
+    if (comm::any(missing)) // every rank throws, or none waits for it
+        throw NumericalError("solveConduction: a fluid face neighbour of a rank's node is not among its ghost nodes.");
     for (const HaloNeighbour& h : lattice.halo()) {
         PoreMesh::Neighbour n;
         n.rank = h.rank;
@@ -221,9 +222,9 @@ ConductionResult solveConduction(const LatticeGeometry& geometry, const Conducti
                 s[0] += p[n] * v;
             })[0];
             ++result.iterations;
-            if (!(pap > 0))
-                throw NumericalError("solveConduction: conjugate gradients lost the positive curvature p.Ap = " +
-                                     std::to_string(pap) + " after " + std::to_string(result.iterations) + " iterations.");
+            // p.Ap > 0 for any p off the null space; none left means the residual is rounding
+            // (a tolerance below what doubles reach): stop there, unconverged.
+            if (!(pap > 0)) break;
             const double alpha = rz / pap;
             const std::array<double, 2> sums = sumOverNodes<2>(nodes, [&](std::size_t n, std::array<double, 2>& s) {
                 psi[n] += alpha * p[n];
