@@ -1,5 +1,6 @@
 // Tests of core/src/VtkWriter.cpp: a small independent reader of VTK XML appended raw data
-// checks header, offsets, byte counts and values; ParaView's reader runs when pvpython exists.
+// (tests/support/VtkFileSupport.hpp) checks header, offsets, byte counts and values, and the
+// pieces of a .pvti their extents; ParaView's reader runs when pvpython exists.
 #include "packfoam/core/Error.hpp"
 #include "packfoam/core/Executable.hpp"
 #include "packfoam/core/VtkWriter.hpp"
@@ -7,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "TestSupport.hpp"
+#include "VtkFileSupport.hpp"
 
 #include <cstdlib>
 #include <cstring>
@@ -22,80 +24,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string readBytes(const fs::path& file)
-{
-    std::ifstream in(file, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-/// The attributes of an XML start tag, e.g. `type="Float64" Name="radius"`.
-std::map<std::string, std::string> attributes(const std::string& tag)
-{
-    std::map<std::string, std::string> a;
-    static const std::regex attr(R"re(([A-Za-z_]+)="([^"]*)")re");
-    for (auto it = std::sregex_iterator(tag.begin(), tag.end(), attr); it != std::sregex_iterator(); ++it)
-        a[(*it)[1]] = (*it)[2];
-    return a;
-}
-
-/// A VTK XML file read back independently of the writer: the XML part, every DataArray's
-/// attributes, and the raw bytes of each array taken from the appended block.
-struct VtkFile {
-    std::string xml;
-    std::map<std::string, std::string> root;
-    std::vector<std::map<std::string, std::string>> arrays;
-    std::map<std::string, std::string> payload; // array name -> its bytes
-
-    explicit VtkFile(const fs::path& file)
-    {
-        const std::string bytes = readBytes(file);
-        const std::string marker = "<AppendedData encoding=\"raw\">";
-        const auto m = bytes.find(marker);
-        if (m == std::string::npos) throw std::runtime_error("no raw AppendedData");
-        xml = bytes.substr(0, m);
-        const auto underscore = bytes.find('_', m + marker.size());
-        if (underscore == std::string::npos) throw std::runtime_error("no '_' before the data");
-        for (auto i = m + marker.size(); i < underscore; ++i)
-            if (!std::isspace(static_cast<unsigned char>(bytes[i])))
-                throw std::runtime_error("junk before '_'");
-        const std::size_t base = underscore + 1;
-
-        const auto v = xml.find("<VTKFile");
-        root = attributes(xml.substr(v, xml.find('>', v) - v));
-        std::size_t end = base; // end of the last block
-        for (auto p = xml.find("<DataArray"); p != std::string::npos; p = xml.find("<DataArray", p + 1)) {
-            auto a = attributes(xml.substr(p, xml.find('>', p) - p));
-            const std::size_t at = base + std::stoull(a.at("offset"));
-            std::uint64_t count = 0;
-            if (at + 8 > bytes.size()) throw std::runtime_error("offset past the end");
-            std::memcpy(&count, bytes.data() + at, 8); // little endian host assumed by the test
-            if (at + 8 + count > bytes.size()) throw std::runtime_error("block past the end");
-            payload[a.at("Name")] = bytes.substr(at + 8, count);
-            end = std::max<std::size_t>(end, at + 8 + count);
-            arrays.push_back(std::move(a));
-        }
-        const std::string tail = "\n  </AppendedData>\n</VTKFile>\n";
-        if (bytes.substr(end) != tail) throw std::runtime_error("bytes after the last block");
-    }
-
-    const std::map<std::string, std::string>& array(const std::string& name) const
-    {
-        for (const auto& a : arrays)
-            if (a.at("Name") == name) return a;
-        throw std::runtime_error("no array " + name);
-    }
-
-    template <class T>
-    std::vector<T> values(const std::string& name) const
-    {
-        const std::string& b = payload.at(name);
-        std::vector<T> v(b.size() / sizeof(T));
-        std::memcpy(v.data(), b.data(), v.size() * sizeof(T));
-        return v;
-    }
-};
+using test::attributes;
+using test::readBytes;
+using test::VtkFile;
 
 Packing threeSpheres()
 {
@@ -212,6 +143,62 @@ TEST(VtkWriter, VtiRejectsSizeMismatchAndBadGeometry)
         EXPECT_NE(std::string(e.what()).find("pressure"), std::string::npos);
         EXPECT_NE(std::string(e.what()).find("12"), std::string::npos) << "says how many are needed";
     }
+}
+
+TEST(VtkWriter, VtiPieceHasItsExtentInTheWholeImage)
+{
+    const auto dir = test::scratchDir("VtkWriterTest");
+    const std::vector<float> p{1, 2, 3, 4, 5, 6};
+    writeVtiPiece(dir / "piece.vti", {1, 2, 3}, {4, 0, 2}, {0.5, 0.5, 0.5}, {1, 2, 3}, {{"p", 1, p}});
+    const VtkFile f(dir / "piece.vti");
+    const auto image = attributes(f.xml.substr(f.xml.find("<ImageData")));
+    EXPECT_EQ(image.at("WholeExtent"), "4 5 0 2 2 5");
+    EXPECT_EQ(image.at("Origin"), "1 2 3") << "the whole image's origin, the point of index 0";
+    EXPECT_EQ(attributes(f.xml.substr(f.xml.find("<Piece"))).at("Extent"), "4 5 0 2 2 5");
+    EXPECT_EQ(f.values<float>("p"), p);
+    // At offset 0 a piece is the whole image: writeVti's file, byte for byte.
+    writeVti(dir / "whole.vti", {1, 2, 3}, {0.5, 0.5, 0.5}, {1, 2, 3}, {{"p", 1, p}});
+    writeVtiPiece(dir / "zero.vti", {1, 2, 3}, {0, 0, 0}, {0.5, 0.5, 0.5}, {1, 2, 3}, {{"p", 1, p}});
+    EXPECT_EQ(readBytes(dir / "whole.vti"), readBytes(dir / "zero.vti"));
+    EXPECT_THROW(writeVtiPiece(dir / "bad.vti", {1, 2, 3}, {0, -1, 0}, {1, 1, 1}, {}, {{"p", 1, p}}), InputError);
+}
+
+TEST(VtkWriter, PvtiListsPiecesThatTileTheWholeImage)
+{
+    const auto dir = test::scratchDir("VtkWriterTest");
+    const std::vector<VtkArray> arrays{{"u", 3, std::vector<float>{}}, {"solid", 1, std::vector<std::uint8_t>{}}};
+    // 4 x 3 x 5 cells cut along z at 2: the pieces share the plane of points z = 2.
+    const std::vector<VtiPiece> pieces{{{0, 0, 0}, {4, 3, 2}, "f/f_0.vti"}, {{0, 0, 2}, {4, 3, 3}, "f/f_1.vti"}};
+    writePvti(dir / "f.pvti", {4, 3, 5}, {0.1, 0.1, 0.1}, {0, 0, -1}, arrays, pieces);
+    const std::string xml = readBytes(dir / "f.pvti");
+    EXPECT_EQ(xml.find("AppendedData"), std::string::npos);
+    const auto root = test::tags(xml, "VTKFile");
+    ASSERT_EQ(root.size(), 1u);
+    EXPECT_EQ(root[0].at("type"), "PImageData");
+    const auto image = test::tags(xml, "PImageData");
+    ASSERT_EQ(image.size(), 1u);
+    EXPECT_EQ(image[0].at("WholeExtent"), "0 4 0 3 0 5");
+    EXPECT_EQ(image[0].at("Origin"), "0 0 -1");
+    const auto declared = test::tags(xml, "PDataArray");
+    ASSERT_EQ(declared.size(), 2u);
+    EXPECT_EQ(declared[0].at("Name"), "u");
+    EXPECT_EQ(declared[0].at("type"), "Float32");
+    EXPECT_EQ(declared[0].at("NumberOfComponents"), "3");
+    EXPECT_EQ(declared[1].at("type"), "UInt8");
+    const auto listed = test::tags(xml, "Piece");
+    ASSERT_EQ(listed.size(), 2u);
+    EXPECT_EQ(listed[0].at("Extent"), "0 4 0 3 0 2");
+    EXPECT_EQ(listed[1].at("Extent"), "0 4 0 3 2 5");
+    EXPECT_EQ(listed[1].at("Source"), "f/f_1.vti");
+
+    const auto refused = [&](const std::vector<VtiPiece>& ps) {
+        return test::errorOf<InputError>([&] { writePvti(dir / "bad.pvti", {4, 3, 5}, {1, 1, 1}, {}, arrays, ps); });
+    };
+    EXPECT_NE(refused({pieces[0]}).find("must cover"), std::string::npos) << "a gap";
+    EXPECT_NE(refused({pieces[0], pieces[1], {{0, 0, 1}, {4, 3, 1}, "f/f_2.vti"}}).find("overlaps"), std::string::npos);
+    EXPECT_NE(refused({pieces[0], {{0, 0, 2}, {4, 3, 4}, "f/f_1.vti"}}).find("not inside"), std::string::npos);
+    EXPECT_NE(refused({pieces[0], {{0, 0, 2}, {4, 3, 3}, "/abs/f_1.vti"}}).find("relative"), std::string::npos);
+    EXPECT_FALSE(fs::exists(dir / "bad.pvti"));
 }
 
 TEST(VtkWriter, VtpRejectsABadRadiusAndKeepsTheOldFile)
