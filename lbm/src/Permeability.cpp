@@ -374,12 +374,12 @@ RunOutcome runTensor(const CaseOptions& options, const Dictionary& dict, LbmSett
     }
     if (result.interrupted()) return RunOutcome::Interrupted;
     const Json ranks = ranksJson(result.axes[2].lattice);
-    if (comm::rank() != 0) return RunOutcome::Finished;
-    if (settings.writeFields)
+    if (settings.writeFields) // every rank its piece in a parallel run
         for (int a = 0; a < 3; ++a)
             if (result.axes[a].percolating)
-                writeFields(out / ("fields-" + std::string(axisNames.name(a)) + ".vti"), grid, result.axes[a],
-                            settings.surface ? settings.boundsLower : Vec3{});
+                writeFields(out / ("fields-" + std::string(axisNames.name(a)) + ".vti"),
+                            fieldPiece(grid, result.axes[a], settings.surface ? settings.boundsLower : Vec3{}));
+    if (comm::rank() != 0) return RunOutcome::Finished;
     Json json = permeabilityTensorJson(result, settings);
     addMemoryJson(json, solid.memory);
     json.update(ranks);
@@ -420,8 +420,9 @@ RunOutcome runLbmPermeability(const CaseOptions& options, bool restart, const Su
     if (result.lattice.interrupted) writeCheckpoint(checkpoint, key, *result.lattice.restart); // each rank its own
     if (result.lattice.converged) std::filesystem::remove(checkpoint);
     const Json ranks = ranksJson(result.lattice);
+    if (result.percolating && settings.writeFields) // every rank its piece in a parallel run
+        writeFields(out / "fields.vti", fieldPiece(grid, result, settings.surface ? settings.boundsLower : Vec3{}));
     if (comm::rank() != 0) return result.lattice.interrupted ? RunOutcome::Interrupted : RunOutcome::Finished;
-    if (result.percolating && settings.writeFields) writeFields(out / "fields.vti", grid, result, settings.surface ? settings.boundsLower : Vec3{});
     Json json = permeabilityJson(result, settings);
     addMemoryJson(json, solid.memory);
     json.update(ranks);

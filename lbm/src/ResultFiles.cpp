@@ -1,15 +1,21 @@
 // lbmPermeability's result files: permeability.json (the keys are in docs/lbm.md) and the
-// sample's fields as VTK ImageData (fields.vti, for ParaView).
+// sample's fields as VTK ImageData (fields.vti, for ParaView), or in a parallel run as a parallel
+// image (fields.pvti) whose pieces each rank writes of its own slab.
 #include "ResultFiles.hpp"
 
+#include "packfoam/core/Error.hpp"
 #include "packfoam/core/PoreSpaceMeasures.hpp"
 #include "packfoam/core/VtkWriter.hpp"
 #include "packfoam/lbm/D3Q19.hpp"
 
+#include "Communicator.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <stdexcept>
 #include <string>
+#include <system_error>
 #include <utility>
 #include <vector>
 
@@ -136,30 +142,162 @@ Json permeabilityTensorJson(const PermeabilityTensorResult& r, const LbmSettings
     return j;
 }
 
-void writeFields(const std::filesystem::path& file, const VoxelGrid& grid, const PermeabilityResult& r, const Vec3& origin)
+namespace {
+
+namespace fs = std::filesystem;
+
+/// The cells [offset, offset + cells) of `values`, a field over `whole` cells, in cell order.
+std::vector<std::uint8_t> cellsOf(const std::vector<std::uint8_t>& values, const std::array<int, 3>& whole,
+                                  const std::array<int, 3>& offset, const std::array<int, 3>& cells)
 {
-    const std::size_t cells = grid.cellCount();
-    // The nodes are the fluid cells of the lattice the run stepped, the isolated pores left out.
-    const std::vector<std::uint8_t>& stepped = r.latticeSolid.size() == cells ? r.latticeSolid : grid.solid;
+    std::vector<std::uint8_t> out;
+    out.reserve(static_cast<std::size_t>(cells[0]) * static_cast<std::size_t>(cells[1]) * static_cast<std::size_t>(cells[2]));
+    const auto nx = static_cast<std::size_t>(whole[0]), ny = static_cast<std::size_t>(whole[1]);
+    for (int k = offset[2]; k < offset[2] + cells[2]; ++k)
+        for (int j = offset[1]; j < offset[1] + cells[1]; ++j) {
+            const std::size_t row = static_cast<std::size_t>(offset[0]) + nx * (static_cast<std::size_t>(j) + ny * static_cast<std::size_t>(k));
+            out.insert(out.end(), values.begin() + static_cast<std::ptrdiff_t>(row),
+                       values.begin() + static_cast<std::ptrdiff_t>(row) + cells[0]);
+        }
+    return out;
+}
+
+std::vector<VtkArray> fieldArrays(const FieldPiece& p)
+{
+    const std::size_t cells = p.solid.size();
+    std::size_t nodes = 0;
+    for (const std::uint8_t s : p.steppedSolid) nodes += s == 0;
+    if (p.steppedSolid.size() != cells || p.density.size() != nodes || p.velocity.size() != 3 * nodes)
+        throw std::logic_error("a piece of the fields has " + std::to_string(cells) + " cells (" + std::to_string(nodes) +
+                               " fluid) but " + std::to_string(p.density.size()) + " densities and " +
+                               std::to_string(p.velocity.size()) + " velocity values.");
     std::vector<float> velocity(3 * cells, 0.0f), pressure(cells, 0.0f);
     std::vector<std::uint8_t> isolated(cells, 0);
-    const double U = r.lattice.superficialVelocity != 0 ? r.lattice.superficialVelocity : 1.0;
+    const double U = p.superficialVelocity != 0 ? p.superficialVelocity : 1.0;
     std::size_t node = 0;
     for (std::size_t c = 0; c < cells; ++c) {
-        if (stepped[c]) {
-            if (!grid.solid[c]) isolated[c] = 1;
+        if (p.steppedSolid[c]) {
+            if (!p.solid[c]) isolated[c] = 1;
             continue;
         }
-        for (int a = 0; a < 3; ++a) velocity[3 * c + a] = static_cast<float>(r.lattice.velocity[3 * node + a] / U);
-        pressure[c] = static_cast<float>(D3Q19::cs2 * (r.lattice.density[node] - 1.0));
+        for (int a = 0; a < 3; ++a) velocity[3 * c + a] = static_cast<float>(p.velocity[3 * node + a] / U);
+        pressure[c] = static_cast<float>(D3Q19::cs2 * (p.density[node] - 1.0));
         ++node;
     }
     std::vector<VtkArray> arrays;
     arrays.push_back({"velocityOverDarcyVelocity", 3, std::move(velocity)});
     arrays.push_back({"latticePressure", 1, std::move(pressure)});
-    arrays.push_back({"solid", 1, grid.solid});
+    arrays.push_back({"solid", 1, p.solid});
     arrays.push_back({"isolatedPore", 1, std::move(isolated)});
-    writeVti(file, grid.cells, {grid.spacing, grid.spacing, grid.spacing}, origin, arrays);
+    return arrays;
+}
+
+/// fields.vti's parallel file, fields.pvti, and its pieces: the folder fields/ beside it, each
+/// named as ParaView names the pieces it writes (fields_<rank>.vti).
+fs::path parallelFieldsFile(const fs::path& file) { return fs::path(file).replace_extension(".pvti"); }
+fs::path piecesFolder(const fs::path& file) { return file.parent_path() / file.stem(); }
+std::string pieceName(const fs::path& file, int rank) { return file.stem().string() + "_" + std::to_string(rank) + ".vti"; }
+
+/// Removes the pieces <stem>_<r>.vti of piecesFolder(file) whose r is not in `keep`, then the
+/// folder where it is left empty.
+void removeStalePieces(const fs::path& file, const std::vector<int>& keep)
+{
+    std::error_code ec;
+    const fs::path folder = piecesFolder(file);
+    if (!fs::is_directory(folder, ec)) return;
+    const std::string prefix = file.stem().string() + "_";
+    std::vector<fs::path> stale;
+    for (const fs::directory_entry& e : fs::directory_iterator(folder, ec)) {
+        const std::string name = e.path().filename().string();
+        if (name.size() <= prefix.size() + 4 || name.compare(0, prefix.size(), prefix) != 0 || e.path().extension() != ".vti")
+            continue;
+        const std::string digits = name.substr(prefix.size(), name.size() - prefix.size() - 4);
+        if (digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 9) continue;
+        if (std::find(keep.begin(), keep.end(), std::stoi(digits)) == keep.end()) stale.push_back(e.path());
+    }
+    for (const fs::path& f : stale) fs::remove(f, ec);
+    if (fs::is_empty(folder, ec)) fs::remove(folder, ec);
+}
+
+} // namespace
+
+FieldPiece fieldPiece(const VoxelGrid& grid, const PermeabilityResult& r, const Vec3& origin)
+{
+    const FieldLayers& layers = r.lattice.fieldLayers;
+    FieldPiece p;
+    p.wholeCells = grid.cells;
+    p.cells = grid.cells;
+    p.offset[layers.axis] = layers.first;
+    p.cells[layers.axis] = layers.end - layers.first;
+    p.spacing = grid.spacing;
+    p.origin = origin;
+    p.solid = cellsOf(grid.solid, grid.cells, p.offset, p.cells);
+    // The nodes are the fluid cells of the lattice the run stepped, the isolated pores left out.
+    p.steppedSolid = r.latticeSolid.size() == grid.cellCount() ? cellsOf(r.latticeSolid, grid.cells, p.offset, p.cells) : p.solid;
+    p.velocity = r.lattice.velocity;
+    p.density = r.lattice.density;
+    p.superficialVelocity = r.lattice.superficialVelocity;
+    return p;
+}
+
+void writeFields(const fs::path& file, const FieldPiece& piece)
+{
+    const Vec3 spacing{piece.spacing, piece.spacing, piece.spacing};
+    std::error_code ec;
+    if (!comm::distributed()) {
+        if (piece.cells != piece.wholeCells) throw std::logic_error("a run on one rank writes its fields as a piece of the sample.");
+        writeVti(file, piece.cells, spacing, piece.origin, fieldArrays(piece));
+        fs::remove(parallelFieldsFile(file), ec);
+        removeStalePieces(file, {});
+        return;
+    }
+    // Each rank its piece; a failure is told to every rank, so that none waits for the others.
+    const int rank = comm::rank();
+    const bool empty = *std::min_element(piece.cells.begin(), piece.cells.end()) == 0;
+    std::vector<VtkArray> arrays;
+    std::string failure;
+    try {
+        arrays = fieldArrays(piece);
+        // Several ranks may make the folder at once: a rank that loses the race finds it there.
+        if (!empty) fs::create_directories(piecesFolder(file), ec);
+        if (!empty) writeVtiPiece(piecesFolder(file) / pieceName(file, rank), piece.cells, piece.offset, spacing, piece.origin, arrays);
+    } catch (const std::exception& e) {
+        failure = e.what();
+    }
+    std::vector<std::int64_t> mine{failure.empty() ? 1 : 0};
+    for (int d = 0; d < 3; ++d) mine.push_back(piece.offset[d]);
+    for (int d = 0; d < 3; ++d) mine.push_back(piece.cells[d]);
+    const std::vector<std::int64_t> all = comm::gather(mine); // every piece written, on rank 0
+    std::vector<VtiPiece> pieces;
+    std::vector<int> written;
+    std::string failed;
+    for (std::size_t r = 0; r < all.size() / mine.size(); ++r) {
+        const std::int64_t* v = &all[r * mine.size()];
+        const fs::path source = fs::path(file.stem()) / pieceName(file, static_cast<int>(r));
+        if (v[0] == 0) failed += (failed.empty() ? "" : ", ") + source.generic_string() + " (rank " + std::to_string(r) + ")";
+        VtiPiece p{{int(v[1]), int(v[2]), int(v[3])}, {int(v[4]), int(v[5]), int(v[6])}, source.generic_string()};
+        if (*std::min_element(p.cells.begin(), p.cells.end()) == 0) continue;
+        pieces.push_back(std::move(p));
+        written.push_back(static_cast<int>(r));
+    }
+    if (comm::any(!failure.empty())) {
+        if (rank == 0 && !failed.empty())
+            throw IoError("the fields' pieces " + failed + " in " + file.parent_path().string() + " were not written" +
+                          (failure.empty() ? "" : ": " + failure) +
+                          "; every rank writes its own piece there, so it must be a folder every rank can write.");
+        throw IoError(failure.empty() ? "another rank could not write its piece of " + file.string() : failure);
+    }
+    if (rank == 0) {
+        try {
+            writePvti(parallelFieldsFile(file), piece.wholeCells, spacing, piece.origin, arrays, pieces);
+            fs::remove(file, ec);
+            removeStalePieces(file, written);
+        } catch (const std::exception& e) {
+            failure = e.what();
+        }
+    }
+    if (comm::any(!failure.empty()))
+        throw IoError(failure.empty() ? "rank 0 could not write " + parallelFieldsFile(file).string() : failure);
 }
 
 } // namespace packfoam::lbm

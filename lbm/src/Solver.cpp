@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <vector>
 #include <sstream>
 
@@ -207,20 +208,35 @@ FlowMoments allRanks(FlowMoments m)
     return m;
 }
 
-/// A field with `per` values per node of every rank, in the order of `cells` (each rank's node
-/// cells), on rank 0; the other ranks' fields are emptied.
-void gatherInCellOrder(std::vector<double>& field, int per, const std::vector<std::int64_t>& allCells)
+/// The layers of the sample (`input`) whose fields this rank keeps: all of them on one rank; in
+/// a parallel run the rank's slab of `geometry` as rankLattice cuts it (Lattice.cpp: along the
+/// longest axis, z on a tie, balanced by fluid cells), less the buffers of a pressure drive.
+/// Checked against the rank's nodes, which must all lie in it. Collective in a parallel run.
+FieldLayers keptLayers(const LatticeGeometry& geometry, const SparseLattice* lattice, const LatticeGeometry& input,
+                       const SolverSettings& s)
 {
-    const std::vector<double> all = comm::gather(field);
-    field.clear();
-    if (comm::rank() != 0) return;
-    std::vector<std::size_t> order(allCells.size());
-    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return allCells[a] < allCells[b]; });
-    field.resize(all.size());
-    const auto p = static_cast<std::size_t>(per);
-    for (std::size_t i = 0; i < order.size(); ++i)
-        for (std::size_t v = 0; v < p; ++v) field[p * i + v] = all[p * order[i] + v];
+    const std::array<int, 3> sample = input.wholeCells();
+    if (!comm::distributed()) return {2, 0, sample[2]};
+    const std::array<int, 3> whole = geometry.wholeCells();
+    int axis = 2;
+    for (int a = 1; a >= 0; --a)
+        if (whole[a] > whole[axis]) axis = a;
+    const SlabDecomposition slabs = balancedSlabs(geometry, axis, comm::size(), comm::rank());
+    const int first = slabs.start[static_cast<std::size_t>(comm::rank())];
+    const int end = slabs.start[static_cast<std::size_t>(comm::rank()) + 1];
+    const auto nx = static_cast<std::size_t>(whole[0]), ny = static_cast<std::size_t>(whole[1]);
+    bool outside = false;
+    for (std::size_t n = 0; n < lattice->nodeCount(); ++n) {
+        const std::size_t c = geometry.wholeCell(static_cast<std::size_t>(lattice->cellOfNode()[n]));
+        const std::size_t layer = axis == 0 ? c % nx : axis == 1 ? (c / nx) % ny : c / (nx * ny);
+        outside = outside || layer < static_cast<std::size_t>(first) || layer >= static_cast<std::size_t>(end);
+    }
+    if (comm::any(outside))
+        throw std::logic_error("a rank's nodes lie outside the slab its fields are written for; the slabs of the fields "
+                               "and of rankLattice differ.");
+    // The buffers come before the sample along the flow (drivenGeometry).
+    const int shift = s.drive == Drive::Pressure && s.buffer > 0 && axis == s.flowAxis ? s.buffer : 0;
+    return {axis, std::clamp(first - shift, 0, sample[axis]), std::clamp(end - shift, 0, sample[axis])};
 }
 
 /// The lattice a run steps: `input` with the pressure drive's buffers added before and after it
@@ -396,21 +412,13 @@ LatticeSolution solveLatticePermeability(const LatticeGeometry& input, const Sol
     }
     out.wallTime = std::chrono::duration<double>(Clock::now() - start).count();
     out.mlups = stepSeconds > 0 ? static_cast<double>(out.fluidNodes) * (out.steps - firstStep) / stepSeconds * 1e-6 : 0;
-    if (s.keepFields) {
+    if (s.keepFields) { // each rank its own nodes, in cell order (ResultFiles.cpp writes them as a piece)
         kernel->fields(out.velocity, out.density);
-        std::vector<std::int64_t> cells;
-        if (distributed)
-            for (std::size_t n = 0; n < kernel->nodeCount(); ++n) cells.push_back(lattice->cellOfNode()[n]);
         if (sample) {
             sample->keepSample(out.velocity, 3);
             sample->keepSample(out.density, 1);
-            if (distributed) sample->keepSample(cells, 1);
         }
-        if (distributed) { // on rank 0, in cell order as on one rank
-            const std::vector<std::int64_t> allCells = comm::gather(cells);
-            gatherInCellOrder(out.velocity, 3, allCells);
-            gatherInCellOrder(out.density, 1, allCells);
-        }
+        out.fieldLayers = keptLayers(geometry, lattice.get(), input, s);
     }
     return out;
 }

@@ -1,8 +1,10 @@
 // lbmPermeability on MPI ranks (lbm/src/Parallel.cpp, the slabs and halo of lbm/src/Lattice.cpp,
 // the exchange of lbm/src/AaKernel.cpp): `mpirun -np N lbmPermeability -parallel` on 2, 3 and 4
 // ranks (oversubscribed) takes the serial run's steps and gives its k to 1e-12 relative, with
-// every boundary of lbmDict and both drives; only the order of the sums over ranks differs.
-// Also: -parallel outside mpirun, and a restart on another rank count, are refused.
+// every boundary of lbmDict and both drives; only the order of the sums over ranks differs. The
+// fields (lbm/src/ResultFiles.cpp): the pieces each rank writes, put together by the extents of
+// fields.pvti, are the serial fields.vti. Also: -parallel outside mpirun, and a restart on another
+// rank count, are refused.
 #include "packfoam/core/AtomicFile.hpp"
 #include "packfoam/core/Json.hpp"
 #include "packfoam/core/Packing.hpp"
@@ -13,13 +15,18 @@
 #include <gtest/gtest.h>
 
 #include "TestSupport.hpp"
+#include "VtkFileSupport.hpp"
 
+#include <array>
+#include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <tuple>
+#include <vector>
 
 using namespace packfoam;
 namespace fs = std::filesystem;
@@ -33,6 +40,125 @@ std::string readText(const fs::path& file)
     std::ostringstream s;
     s << in.rdbuf();
     return s.str();
+}
+
+std::array<int, 6> extentOf(const std::string& text)
+{
+    std::array<int, 6> e{};
+    std::istringstream in(text);
+    for (int& v : e) in >> v;
+    return e;
+}
+
+/// A fields file's cell arrays (the 3 components of velocityOverDarcyVelocity per cell), the
+/// whole image's extent, origin and spacing as written.
+struct Fields {
+    std::array<int, 6> extent{};
+    std::string origin, spacing;
+    std::vector<float> velocity, pressure;
+    std::vector<std::uint8_t> solid, isolated;
+};
+
+/// Copies a piece's cells (`from`, over the extent `e`) into `to`, over the whole extent `w`.
+template <class T>
+void place(const std::vector<T>& from, int per, const std::array<int, 6>& e, const std::array<int, 6>& w, std::vector<T>& to)
+{
+    std::size_t n = 0;
+    for (int k = e[4]; k < e[5]; ++k)
+        for (int j = e[2]; j < e[3]; ++j)
+            for (int i = e[0]; i < e[1]; ++i, ++n) {
+                const std::size_t c = std::size_t(i - w[0]) + std::size_t(w[1] - w[0]) * (std::size_t(j - w[2]) + std::size_t(w[3] - w[2]) * std::size_t(k - w[4]));
+                for (int v = 0; v < per; ++v) to.at(per * c + v) = from.at(per * n + v);
+            }
+    if (per * n != from.size()) throw std::runtime_error("a piece holds " + std::to_string(from.size()) + " values for " + std::to_string(n) + " cells");
+}
+
+Fields readVti(const fs::path& file)
+{
+    const test::VtkFile f(file);
+    const auto image = test::tags(f.xml, "ImageData").at(0);
+    Fields out;
+    out.extent = extentOf(image.at("WholeExtent"));
+    out.origin = image.at("Origin");
+    out.spacing = image.at("Spacing");
+    out.velocity = f.values<float>("velocityOverDarcyVelocity");
+    out.pressure = f.values<float>("latticePressure");
+    out.solid = f.values<std::uint8_t>("solid");
+    out.isolated = f.values<std::uint8_t>("isolatedPore");
+    return out;
+}
+
+/// The pieces a .pvti lists, each read and put in its place; `pieces` gets their extents.
+Fields readPvti(const fs::path& file, std::vector<std::array<int, 6>>& pieces)
+{
+    const std::string xml = test::readBytes(file);
+    const auto image = test::tags(xml, "PImageData").at(0);
+    Fields out;
+    out.extent = extentOf(image.at("WholeExtent"));
+    out.origin = image.at("Origin");
+    out.spacing = image.at("Spacing");
+    const auto& w = out.extent;
+    const std::size_t cells = std::size_t(w[1] - w[0]) * std::size_t(w[3] - w[2]) * std::size_t(w[5] - w[4]);
+    out.velocity.assign(3 * cells, std::nanf(""));
+    out.pressure.assign(cells, std::nanf(""));
+    out.solid.assign(cells, 2);
+    out.isolated.assign(cells, 2);
+    pieces.clear();
+    for (const auto& piece : test::tags(xml, "Piece")) {
+        const std::array<int, 6> e = extentOf(piece.at("Extent"));
+        pieces.push_back(e);
+        const Fields p = readVti(file.parent_path() / piece.at("Source"));
+        if (p.extent != e) throw std::runtime_error(piece.at("Source") + "'s extent is not the one the .pvti lists");
+        if (p.origin != out.origin || p.spacing != out.spacing) throw std::runtime_error(piece.at("Source") + " has another origin or spacing");
+        place(p.velocity, 3, e, w, out.velocity);
+        place(p.pressure, 1, e, w, out.pressure);
+        place(p.solid, 1, e, w, out.solid);
+        place(p.isolated, 1, e, w, out.isolated);
+    }
+    return out;
+}
+
+/// The cells of the pieces, each inside `whole`, counted per cell of `whole`: all ones when the
+/// pieces tile it.
+std::vector<int> coverage(const std::vector<std::array<int, 6>>& pieces, const std::array<int, 6>& whole)
+{
+    std::vector<int> count(std::size_t(whole[1]) * std::size_t(whole[3]) * std::size_t(whole[5]), 0);
+    for (const auto& e : pieces) {
+        for (int d = 0; d < 3; ++d)
+            if (e[2 * d] < whole[2 * d] || e[2 * d + 1] > whole[2 * d + 1] || e[2 * d + 1] <= e[2 * d]) return {};
+        for (int k = e[4]; k < e[5]; ++k)
+            for (int j = e[2]; j < e[3]; ++j)
+                for (int i = e[0]; i < e[1]; ++i) ++count[std::size_t(i) + std::size_t(whole[1]) * (std::size_t(j) + std::size_t(whole[3]) * std::size_t(k))];
+    }
+    return count;
+}
+
+/// The largest |value| of a field.
+float largest(const std::vector<float>& v)
+{
+    float m = 0;
+    for (float x : v) m = std::max(m, std::abs(x));
+    return m;
+}
+
+/// The fields of a parallel run are those of the serial one: the flags exactly, the velocity and
+/// pressure to 1e-5 of their largest value (a field out of place differs by far more).
+void expectSameFields(const Fields& parallel, const Fields& serial)
+{
+    EXPECT_EQ(parallel.extent, serial.extent);
+    EXPECT_EQ(parallel.origin, serial.origin);
+    EXPECT_EQ(parallel.spacing, serial.spacing);
+    EXPECT_EQ(parallel.solid, serial.solid);
+    EXPECT_EQ(parallel.isolated, serial.isolated);
+    ASSERT_EQ(parallel.velocity.size(), serial.velocity.size());
+    ASSERT_EQ(parallel.pressure.size(), serial.pressure.size());
+    const float uScale = largest(serial.velocity), pScale = largest(serial.pressure);
+    std::size_t differing = 0;
+    for (std::size_t i = 0; i < serial.velocity.size(); ++i)
+        differing += !(std::abs(parallel.velocity[i] - serial.velocity[i]) <= 1e-5f * uScale);
+    for (std::size_t i = 0; i < serial.pressure.size(); ++i)
+        differing += !(std::abs(parallel.pressure[i] - serial.pressure[i]) <= 1e-5f * pScale);
+    EXPECT_EQ(differing, 0u) << "of " << serial.velocity.size() + serial.pressure.size() << " values";
 }
 
 /// Three spheres of different radii, off-centre, in a 1 mm cube: no symmetry that would hide a
@@ -100,7 +226,9 @@ TEST_P(ParallelEquality, RanksGiveTheSerialStepsAndPermeability)
     ASSERT_TRUE(serial["converged"].get<bool>()) << log_;
     const double k = serial["permeability"].get<double>();
     ASSERT_GT(k, 0);
-    const auto vti = readText(dir_ / "postProcessing/lbmPermeability/fields.vti");
+    const fs::path post = dir_ / "postProcessing/lbmPermeability";
+    const Fields vti = readVti(post / "fields.vti");
+    ASSERT_GT(largest(vti.velocity), 0.5f);
     for (int ranks : {1, 2, 3, 4}) {
         SCOPED_TRACE(std::to_string(ranks) + " ranks");
         fs::remove(dir_ / "postProcessing/lbmPermeability/permeability.json");
@@ -114,13 +242,26 @@ TEST_P(ParallelEquality, RanksGiveTheSerialStepsAndPermeability)
         std::uint64_t nodes = 0;
         for (const Json& r : parallel["memoryPerRank"]) nodes += r["fluidNodes"].get<std::uint64_t>();
         EXPECT_EQ(nodes, serial["fluidNodes"].get<std::uint64_t>());
-        // The fields, gathered on rank 0 in cell order: the serial ones but for the last bits (a
-        // field out of order would differ in most of its bytes).
-        const auto parallelVti = readText(dir_ / "postProcessing/lbmPermeability/fields.vti");
-        ASSERT_EQ(parallelVti.size(), vti.size());
-        std::size_t differing = 0;
-        for (std::size_t i = 0; i < vti.size(); ++i) differing += parallelVti[i] != vti[i];
-        EXPECT_LT(differing, vti.size() / 4);
+        // The fields: one fields.vti on one rank; on N a piece per rank (none for a slab in a
+        // buffer) that fields.pvti lists, whose extents tile the sample and whose cells are the
+        // serial ones but for the last bits of the velocity's scale (a sum over the ranks).
+        Fields fields;
+        if (ranks == 1) {
+            EXPECT_FALSE(fs::exists(post / "fields.pvti"));
+            fields = readVti(post / "fields.vti");
+        } else {
+            EXPECT_FALSE(fs::exists(post / "fields.vti")) << "a parallel run leaves no serial fields.vti of an earlier run";
+            std::vector<std::array<int, 6>> pieces;
+            fields = readPvti(post / "fields.pvti", pieces);
+            EXPECT_GE(pieces.size(), 2u);
+            EXPECT_LE(pieces.size(), static_cast<std::size_t>(ranks));
+            const std::vector<int> count = coverage(pieces, vti.extent);
+            EXPECT_EQ(count, std::vector<int>(vti.solid.size(), 1)) << "the pieces tile the whole extent";
+            std::size_t files = 0;
+            for (const auto& e : fs::directory_iterator(post / "fields")) files += e.path().extension() == ".vti";
+            EXPECT_EQ(files, pieces.size()) << "no piece of a run on more ranks is left";
+        }
+        expectSameFields(fields, vti);
         // One voice: rank 0 alone prints the result line.
         std::size_t lines = 0;
         for (std::size_t at = log_.find("permeability "); at != std::string::npos; at = log_.find("permeability ", at + 1))
@@ -133,6 +274,28 @@ INSTANTIATE_TEST_SUITE_P(EveryBoundaryAndDrive, ParallelEquality,
                          ::testing::Combine(::testing::Values("cli", "bouzidi", "halfway"),
                                             ::testing::Values("pressure", "bodyForce")),
                          [](const auto& info) { return std::get<0>(info.param) + "_" + std::get<1>(info.param); });
+
+TEST_F(ParallelCase, ARunOfTheThreeAxesWritesAParallelImagePerAxis)
+{
+    writeTextFile(dir_ / "system/lbmDict",
+                  "packing \"constant/packing.csv\"; resolution 10; precision double; tolerance 1e-5; checkInterval 50;\n"
+                  "writeFields true; conduction false; drive bodyForce; sides periodic; flowDirection all;\n");
+    ASSERT_EQ(run(0), 0) << log_;
+    const fs::path post = dir_ / "postProcessing/lbmPermeability";
+    std::array<Fields, 3> serial;
+    for (int a = 0; a < 3; ++a) serial[a] = readVti(post / ("fields-" + std::string(1, char('x' + a)) + ".vti"));
+    ASSERT_EQ(run(2), 0) << log_;
+    for (int a = 0; a < 3; ++a) {
+        const std::string stem = "fields-" + std::string(1, char('x' + a));
+        SCOPED_TRACE(stem);
+        EXPECT_FALSE(fs::exists(post / (stem + ".vti")));
+        std::vector<std::array<int, 6>> pieces;
+        const Fields parallel = readPvti(post / (stem + ".pvti"), pieces);
+        EXPECT_EQ(pieces.size(), 2u);
+        EXPECT_EQ(coverage(pieces, serial[a].extent), std::vector<int>(serial[a].solid.size(), 1));
+        expectSameFields(parallel, serial[a]);
+    }
+}
 
 TEST_F(ParallelCase, RefusesParallelOutsideMpirun)
 {

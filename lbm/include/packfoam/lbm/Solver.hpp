@@ -70,6 +70,15 @@ struct SolverSettings {
     std::optional<RestartState> restart; ///< continue from here instead of rest
 };
 
+/// The sample's cell layers [first, end) along `axis` whose fields a run keeps: every layer on
+/// one rank; in a parallel run the rank's slab less the buffers (first == end where its slab
+/// lies in a buffer).
+struct FieldLayers {
+    int axis = 2;
+    int first = 0;
+    int end = 0;
+};
+
 struct LatticeSolution {
     double latticePermeability = 0; ///< k in cells^2 (pressure drive with buffers: between the sample's faces)
     /// nu U / F over the whole lattice, buffers included, F the imposed force or c_s^2 drho / L
@@ -100,8 +109,11 @@ struct LatticeSolution {
     double bytesPerNode = 0;
     std::size_t fluidNodes = 0;     ///< nodes stepped, buffers included
     std::size_t rankNodes = 0;      ///< of them, this rank's (all of them on one rank); bytesPerNode is this rank's
-    std::vector<double> velocity;   ///< 3 per fluid node of the sample, buffers left out (keepFields)
+    /// keepFields: 3 per fluid node of the sample's layers fieldLayers (this rank's), in cell
+    /// order, buffers left out; the fields are never gathered across ranks.
+    std::vector<double> velocity;
     std::vector<double> density;
+    FieldLayers fieldLayers;        ///< the layers velocity and density hold (keepFields)
     std::optional<RestartState> restart; ///< when interrupted
 };
 
