@@ -2,6 +2,7 @@
 // VTK draws through X11): the reports run it under xvfb-run -a when DISPLAY is unset.
 //   renderPictures packing  --input constant/packing.csv --output packing.png [--size 1200x900]
 //   renderPictures velocity --input postProcessing/lbmPermeability/fields.vti --flow z --output velocity.png
+//   (a parallel run's fields.pvti likewise)
 #include "packfoam/core/AppArgs.hpp"
 #include "packfoam/core/Error.hpp"
 #include "packfoam/core/Log.hpp"
@@ -10,14 +11,14 @@
 int main(int argc, char** argv)
 {
     CLI::App app{"renderPictures: a packing's spheres coloured by radius, or the velocity magnitude on the middle plane "
-                 "of an LBM fields .vti, as a PNG. Needs a display; run it under 'xvfb-run -a' without one.",
+                 "of an LBM fields .vti or .pvti, as a PNG. Needs a display; run it under 'xvfb-run -a' without one.",
                  "renderPictures"};
     app.require_subcommand(1);
     std::string input, output, size = "1200x900", flow = "x";
     CLI::App* packing = app.add_subcommand("packing", "spheres of a packing.csv coloured by radius");
-    CLI::App* velocity = app.add_subcommand("velocity", "|u| / U_Darcy on the middle plane of a fields .vti");
+    CLI::App* velocity = app.add_subcommand("velocity", "|u| / U_Darcy on the middle plane of a fields .vti or .pvti");
     for (CLI::App* sub : {packing, velocity}) {
-        sub->add_option("--input", input, "packing.csv or fields.vti")->required();
+        sub->add_option("--input", input, "packing.csv, or fields.vti or fields.pvti")->required();
         sub->add_option("--output", output, "the PNG to write")->required();
         sub->add_option("--size", size, "WIDTHxHEIGHT in pixels (default 1200x900)");
     }

@@ -1,6 +1,7 @@
-// The velocity picture: lbmPermeability's fields .vti (velocityOverDarcyVelocity, solid; written by
-// lbm/src/ResultFiles.cpp) cut at its middle cell layer across the plane that holds the flow
-// axis, |u| / U_Darcy per cell with the solid grey, drawn flat with the flow left to right.
+// The velocity picture: lbmPermeability's fields .vti, or a parallel run's .pvti and its pieces
+// (velocityOverDarcyVelocity, solid; written by lbm/src/ResultFiles.cpp), cut at its middle cell
+// layer across the plane that holds the flow axis, |u| / U_Darcy per cell with the solid grey,
+// drawn flat with the flow left to right.
 #include "Scene.hpp"
 
 #include "packfoam/core/Error.hpp"
@@ -16,7 +17,11 @@
 #include <vtkNew.h>
 #include <vtkActor.h>
 #include <vtkRenderer.h>
+#include <vtkInformation.h>
+#include <vtkSmartPointer.h>
+#include <vtkStreamingDemandDrivenPipeline.h>
 #include <vtkXMLImageDataReader.h>
+#include <vtkXMLPImageDataReader.h>
 
 #include <cmath>
 #include <limits>
@@ -34,7 +39,8 @@ vtkDataArray* cellArray(vtkImageData* image, const char* name, int components, v
     vtkDataArray* a = image->GetCellData()->GetArray(name);
     if (!a)
         throw InputError(file.string() + " has no cell array '" + name +
-                         "'; give the fields .vti that lbmPermeability writes (postProcessing/lbmPermeability/fields.vti).");
+                         "'; give the fields that lbmPermeability writes (postProcessing/lbmPermeability/fields.vti, or "
+                         "fields.pvti from a parallel run).");
     if (a->GetNumberOfComponents() != components || a->GetNumberOfTuples() != cells)
         throw InputError(file.string() + ": cell array '" + name + "' has " + std::to_string(a->GetNumberOfTuples()) + " x " +
                          std::to_string(a->GetNumberOfComponents()) + " values, expected " + std::to_string(cells) + " x " +
@@ -50,46 +56,70 @@ VelocitySlice readVelocitySlice(const fs::path& fieldsVti, int flowAxis)
     std::error_code ec;
     if (!fs::is_regular_file(fieldsVti, ec))
         throw IoError(fieldsVti.string() + " does not exist; run lbmPermeability with writeFields true first.");
-    vtkNew<vtkXMLImageDataReader> reader;
+    // A parallel run's fields.pvti joins the pieces its ranks wrote; either reader reads only the
+    // pieces (and of them the cells) of the one layer asked for.
+    const bool pieces = fieldsVti.extension() == ".pvti";
+    vtkSmartPointer<vtkXMLReader> reader;
+    if (pieces) reader = vtkSmartPointer<vtkXMLPImageDataReader>::New();
+    else reader = vtkSmartPointer<vtkXMLImageDataReader>::New();
     if (!reader->CanReadFile(fieldsVti.c_str()))
-        throw IoError(fieldsVti.string() + " is not a VTK ImageData (.vti) file VTK can read.");
+        throw IoError(fieldsVti.string() + (pieces ? " is not a parallel VTK ImageData (.pvti) file VTK can read."
+                                                   : " is not a VTK ImageData (.vti) file VTK can read."));
     reader->SetFileName(fieldsVti.c_str());
-    reader->Update();
-    vtkImageData* image = reader->GetOutput();
-    int points[3];
-    image->GetDimensions(points);
-    const int n[3] = {points[0] - 1, points[1] - 1, points[2] - 1};
+    reader->UpdateInformation();
+    int whole[6];
+    reader->GetOutputInformation(0)->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), whole);
+    const int n[3] = {whole[1] - whole[0], whole[3] - whole[2], whole[5] - whole[4]};
     if (n[0] < 1 || n[1] < 1 || n[2] < 1)
-        throw InputError(fieldsVti.string() + " holds no cells (" + std::to_string(points[0]) + " x " +
-                         std::to_string(points[1]) + " x " + std::to_string(points[2]) + " points).");
-    const vtkIdType cells = vtkIdType(n[0]) * n[1] * n[2];
-    vtkDataArray* velocity = cellArray(image, "velocityOverDarcyVelocity", 3, cells, fieldsVti);
-    vtkDataArray* solid = cellArray(image, "solid", 1, cells, fieldsVti);
-    double spacing[3], origin[3];
-    image->GetSpacing(spacing);
-    image->GetOrigin(origin);
+        throw InputError(fieldsVti.string() + " holds no cells (" + std::to_string(n[0] + 1) + " x " +
+                         std::to_string(n[1] + 1) + " x " + std::to_string(n[2] + 1) + " points).");
 
     VelocitySlice s;
     s.flowAxis = flowAxis;
     s.verticalAxis = (flowAxis + 1) % 3;
     s.normalAxis = (flowAxis + 2) % 3;
     const int h = s.flowAxis, v = s.verticalAxis, w = s.normalAxis;
+    s.layer = n[w] / 2;
+    int layer[6];
+    std::copy(whole, whole + 6, layer);
+    layer[2 * w] = whole[2 * w] + s.layer;
+    layer[2 * w + 1] = layer[2 * w] + 1;
+    reader->UpdateExtent(layer);
+    vtkImageData* image = vtkImageData::SafeDownCast(reader->GetOutputDataObject(0));
+    int e[6];
+    image->GetExtent(e);
+    for (int d = 0; d < 3; ++d)
+        if (e[2 * d] > layer[2 * d] || e[2 * d + 1] < layer[2 * d + 1] || e[2 * d + 1] <= e[2 * d])
+            throw IoError(fieldsVti.string() + ": the cells of the middle layer " + std::to_string(s.layer) + " along " +
+                          std::string(1, char('x' + w)) + " could not be read (VTK read the extent " + std::to_string(e[0]) + " " +
+                          std::to_string(e[1]) + " " + std::to_string(e[2]) + " " + std::to_string(e[3]) + " " +
+                          std::to_string(e[4]) + " " + std::to_string(e[5]) +
+                          (pieces ? "); a piece the .pvti lists is missing or unreadable (VTK's message names it): "
+                                    "keep the .pvti with its folder of pieces."
+                                  : "); the file is cut short or damaged."));
+    const vtkIdType read[3] = {e[1] - e[0], e[3] - e[2], e[5] - e[4]};
+    const vtkIdType cells = read[0] * read[1] * read[2];
+    vtkDataArray* velocity = cellArray(image, "velocityOverDarcyVelocity", 3, cells, fieldsVti);
+    vtkDataArray* solid = cellArray(image, "solid", 1, cells, fieldsVti);
+    double spacing[3], origin[3];
+    image->GetSpacing(spacing);
+    image->GetOrigin(origin);
     s.cells[0] = n[h];
     s.cells[1] = n[v];
-    s.layer = n[w] / 2;
     s.spacing[0] = spacing[h];
     s.spacing[1] = spacing[v];
-    s.origin[0] = origin[h];
-    s.origin[1] = origin[v];
-    s.position = origin[w] + (s.layer + 0.5) * spacing[w];
+    // The image's origin is the point of index 0, which is the whole extent's first point.
+    s.origin[0] = origin[h] + whole[2 * h] * spacing[h];
+    s.origin[1] = origin[v] + whole[2 * v] * spacing[v];
+    s.position = origin[w] + (whole[2 * w] + s.layer + 0.5) * spacing[w];
     s.speed.assign(std::size_t(s.cells[0]) * s.cells[1], std::numeric_limits<double>::quiet_NaN());
     for (int j = 0; j < s.cells[1]; ++j)
         for (int i = 0; i < s.cells[0]; ++i) {
-            int ijk[3];
-            ijk[h] = i;
-            ijk[v] = j;
-            ijk[w] = s.layer;
-            const vtkIdType c = ijk[0] + vtkIdType(n[0]) * (ijk[1] + vtkIdType(n[1]) * ijk[2]);
+            int ijk[3]; // in the extent read
+            ijk[h] = whole[2 * h] + i - e[2 * h];
+            ijk[v] = whole[2 * v] + j - e[2 * v];
+            ijk[w] = layer[2 * w] - e[2 * w];
+            const vtkIdType c = ijk[0] + read[0] * (ijk[1] + read[1] * ijk[2]);
             if (solid->GetComponent(c, 0) != 0) continue;
             double u[3];
             velocity->GetTuple(c, u);

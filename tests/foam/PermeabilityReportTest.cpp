@@ -14,6 +14,7 @@
 
 #include "TestSupport.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -505,6 +506,25 @@ TEST(PermeabilityReportPictures, MissingRendererIsALineAndTheRestIsWritten)
     ASSERT_EQ(j["pictures"].size(), 2u);
     for (const Json& p : j["pictures"]) EXPECT_TRUE(p.contains("reason")) << p.dump();
     EXPECT_FALSE(fs::exists(s.outputDir / "packing.png"));
+}
+
+TEST(PermeabilityReportPictures, AParallelRunsFieldsPvtiIsTheOneDrawn)
+{
+    TempDir t;
+    writeLbmRunWithFields(t.path() / "lbm-16", 16, 1e-9, true);
+    const fs::path post = t.path() / "lbm-16" / "postProcessing" / "lbmPermeability";
+    // What a later parallel run leaves beside an earlier serial one (which it would remove).
+    writePvti(post / "fields.pvti", {6, 6, 6}, {1e-4, 1e-4, 1e-4}, {0, 0, 0}, {{"solid", 1, std::vector<std::uint8_t>{}}},
+              {{{0, 0, 0}, {6, 6, 6}, "fields/fields_0.vti"}});
+    fs::last_write_time(post / "fields.pvti", fs::last_write_time(post / "fields.vti") + std::chrono::seconds(1));
+    ReportSettings s = pictureReport(t);
+    s.renderer.program = (t.path() / "nowhere" / "renderPictures").string();
+    const Json j = writePermeabilityReport(s);
+    ASSERT_EQ(j["pictures"].size(), 2u);
+    EXPECT_NE(j["pictures"][1]["caption"].get<std::string>().find("(fields.pvti, flow along z)"), std::string::npos)
+        << j["pictures"][1].dump();
+    fs::remove(post / "fields.vti");
+    EXPECT_NE(writePermeabilityReport(s)["pictures"][1]["caption"].get<std::string>().find("fields.pvti"), std::string::npos);
 }
 
 TEST(PermeabilityReportPictures, AnLbmRunWithoutFieldsSaysSoAndPicturesFalseDrawsNothing)

@@ -36,19 +36,29 @@ std::optional<fs::path> packingToDraw(const ReportSettings& settings, const std:
     return std::nullopt;
 }
 
-/// The fields of an LBM row and their flow axis: fields.vti along its flowDirection, or the first
-/// of fields-x/y/z.vti of a run of the three axes.
+/// A run's fields named `stem` in `dir`: stem.vti of a serial run or stem.pvti of a parallel one
+/// (the newer where an earlier run left the other), or nullopt.
+std::optional<fs::path> fieldsFile(const fs::path& dir, const std::string& stem)
+{
+    std::optional<fs::path> newest;
+    std::error_code ec;
+    for (const char* extension : {".vti", ".pvti"}) {
+        const fs::path f = dir / (stem + extension);
+        if (!fs::is_regular_file(f, ec)) continue;
+        if (!newest || fs::last_write_time(f, ec) > fs::last_write_time(*newest, ec)) newest = f;
+    }
+    return newest;
+}
+
+/// The fields of an LBM row and their flow axis: fields.vti (.pvti) along its flowDirection, or
+/// the first of fields-x/y/z.vti (.pvti) of a run of the three axes.
 std::optional<std::pair<fs::path, int>> fieldsOf(const ReportRow& r)
 {
-    std::error_code ec;
     const fs::path dir = r.file.parent_path();
-    if (r.flowDirection.size() == 1 && r.flowDirection[0] >= 'x' && r.flowDirection[0] <= 'z' &&
-        fs::is_regular_file(dir / "fields.vti", ec))
-        return std::make_pair(dir / "fields.vti", r.flowDirection[0] - 'x');
-    for (int a = 0; a < 3; ++a) {
-        const fs::path f = dir / ("fields-" + std::string(1, char('x' + a)) + ".vti");
-        if (fs::is_regular_file(f, ec)) return std::make_pair(f, a);
-    }
+    if (r.flowDirection.size() == 1 && r.flowDirection[0] >= 'x' && r.flowDirection[0] <= 'z')
+        if (const auto f = fieldsFile(dir, "fields")) return std::make_pair(*f, r.flowDirection[0] - 'x');
+    for (int a = 0; a < 3; ++a)
+        if (const auto f = fieldsFile(dir, "fields-" + std::string(1, char('x' + a)))) return std::make_pair(*f, a);
     return std::nullopt;
 }
 
@@ -97,7 +107,7 @@ std::vector<ReportPicture> drawReportPictures(const ReportSettings& settings, co
                                      std::string(1, char('x' + fields->second)) + ")",
                                  png, renderVelocityPicture(fields->first, fields->second, png, settings.renderer)));
     } else if (anyLbm) {
-        pictures.push_back({"velocity", "Velocity magnitude", {}, "no LBM run wrote its fields (lbmDict writeFields true writes fields.vti)"});
+        pictures.push_back({"velocity", "Velocity magnitude", {}, "no LBM run wrote its fields (lbmDict writeFields true writes fields.vti, or fields.pvti in parallel)"});
     }
     return pictures;
 }

@@ -21,7 +21,7 @@ struct PictureSize {
 /// "1200x900" to a size; InputError unless both are whole numbers in [16, 8192].
 PictureSize parsePictureSize(const std::string& text);
 
-/// One plane of cells cut from a fields .vti, laid out for the picture: the flow axis runs
+/// One plane of cells cut from a fields .vti (or .pvti), laid out for the picture: the flow axis runs
 /// left to right (`horizontal`), the next axis bottom to top (`vertical`).
 struct VelocitySlice {
     int flowAxis = 0;   ///< 0 x, 1 y, 2 z: the picture's horizontal axis
@@ -37,9 +37,10 @@ struct VelocitySlice {
     double maxSpeed = 0; ///< over the fluid cells of the plane
 };
 
-/// Reads `fieldsVti` (lbmPermeability's velocityOverDarcyVelocity and solid, docs/lbm.md) and cuts
-/// the middle layer across the plane holding the flow axis. IoError if the file is missing or
-/// unreadable, InputError if an array is missing or has the wrong size.
+/// Reads `fieldsVti` (lbmPermeability's velocityOverDarcyVelocity and solid, docs/lbm.md; a .pvti:
+/// a parallel run's pieces, of which only those holding the layer are read) and cuts the middle
+/// layer across the plane holding the flow axis. IoError if the file, or a piece that holds the
+/// layer, is missing or unreadable; InputError if an array is missing or has the wrong size.
 VelocitySlice readVelocitySlice(const std::filesystem::path& fieldsVti, int flowAxis);
 
 /// Draws the packing (spheres coloured by radius with a scale in mm, the box, a 3/4 view, white
