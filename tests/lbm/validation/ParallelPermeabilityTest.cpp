@@ -3,8 +3,8 @@
 // ranks (oversubscribed) takes the serial run's steps and gives its k to 1e-12 relative, with
 // every boundary of lbmDict and both drives; only the order of the sums over ranks differs. The
 // fields (lbm/src/ResultFiles.cpp): the pieces each rank writes, put together by the extents of
-// fields.pvti, are the serial fields.vti. Also: -parallel outside mpirun, and a restart on another
-// rank count, are refused.
+// fields.pvti, are the serial fields.vti, and a piece that cannot be written stops every rank.
+// Also: -parallel outside mpirun, and a restart on another rank count, are refused.
 #include "packfoam/core/AtomicFile.hpp"
 #include "packfoam/core/Json.hpp"
 #include "packfoam/core/Packing.hpp"
@@ -295,6 +295,21 @@ TEST_F(ParallelCase, ARunOfTheThreeAxesWritesAParallelImagePerAxis)
         EXPECT_EQ(coverage(pieces, serial[a].extent), std::vector<int>(serial[a].solid.size(), 1));
         expectSameFields(parallel, serial[a]);
     }
+}
+
+TEST_F(ParallelCase, PiecesNoRankCanWriteStopEveryRankWithOneError)
+{
+    // A file where the folder of the pieces goes: no rank can write its piece, and none waits
+    // for another; rank 0 names the pieces, and no permeability.json claims a finished run.
+    writeTextFile(dir_ / "system/lbmDict", "packing \"constant/packing.csv\"; resolution 8; drive bodyForce; sides periodic;\n"
+                                           "tolerance 1e-3; checkInterval 20; conduction false; writeFields true;\n");
+    writeTextFile(dir_ / "postProcessing/lbmPermeability/fields", "not a folder");
+    EXPECT_NE(run(2), 0);
+    std::size_t errors = 0;
+    for (std::size_t at = log_.find("Error: "); at != std::string::npos; at = log_.find("Error: ", at + 1)) ++errors;
+    EXPECT_EQ(errors, 1u) << log_;
+    EXPECT_THAT(log_, HasSubstr("fields/fields_0.vti (rank 0), fields/fields_1.vti (rank 1)"));
+    EXPECT_FALSE(fs::exists(dir_ / "postProcessing/lbmPermeability/permeability.json"));
 }
 
 TEST_F(ParallelCase, RefusesParallelOutsideMpirun)
