@@ -155,7 +155,8 @@ std::vector<std::uint8_t> cellsOf(const std::vector<std::uint8_t>& values, const
     const auto nx = static_cast<std::size_t>(whole[0]), ny = static_cast<std::size_t>(whole[1]);
     for (int k = offset[2]; k < offset[2] + cells[2]; ++k)
         for (int j = offset[1]; j < offset[1] + cells[1]; ++j) {
-            const std::size_t row = static_cast<std::size_t>(offset[0]) + nx * (static_cast<std::size_t>(j) + ny * static_cast<std::size_t>(k));
+            const std::size_t row =
+                static_cast<std::size_t>(offset[0]) + nx * (static_cast<std::size_t>(j) + ny * static_cast<std::size_t>(k));
             out.insert(out.end(), values.begin() + static_cast<std::ptrdiff_t>(row),
                        values.begin() + static_cast<std::ptrdiff_t>(row) + cells[0]);
         }

@@ -107,7 +107,8 @@ std::vector<ReportPicture> drawReportPictures(const ReportSettings& settings, co
                                      std::string(1, char('x' + fields->second)) + ")",
                                  png, renderVelocityPicture(fields->first, fields->second, png, settings.renderer)));
     } else if (anyLbm) {
-        pictures.push_back({"velocity", "Velocity magnitude", {}, "no LBM run wrote its fields (lbmDict writeFields true writes fields.vti, or fields.pvti in parallel)"});
+        pictures.push_back({"velocity", "Velocity magnitude", {},
+                            "no LBM run wrote its fields (lbmDict writeFields true writes fields.vti, or fields.pvti in parallel)"});
     }
     return pictures;
 }

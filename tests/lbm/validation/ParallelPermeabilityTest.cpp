@@ -67,10 +67,12 @@ void place(const std::vector<T>& from, int per, const std::array<int, 6>& e, con
     for (int k = e[4]; k < e[5]; ++k)
         for (int j = e[2]; j < e[3]; ++j)
             for (int i = e[0]; i < e[1]; ++i, ++n) {
-                const std::size_t c = std::size_t(i - w[0]) + std::size_t(w[1] - w[0]) * (std::size_t(j - w[2]) + std::size_t(w[3] - w[2]) * std::size_t(k - w[4]));
+                const std::size_t c = std::size_t(i - w[0]) +
+                                      std::size_t(w[1] - w[0]) * (std::size_t(j - w[2]) + std::size_t(w[3] - w[2]) * std::size_t(k - w[4]));
                 for (int v = 0; v < per; ++v) to.at(per * c + v) = from.at(per * n + v);
             }
-    if (per * n != from.size()) throw std::runtime_error("a piece holds " + std::to_string(from.size()) + " values for " + std::to_string(n) + " cells");
+    if (per * n != from.size())
+        throw std::runtime_error("a piece holds " + std::to_string(from.size()) + " values for " + std::to_string(n) + " cells");
 }
 
 Fields readVti(const fs::path& file)
@@ -109,7 +111,8 @@ Fields readPvti(const fs::path& file, std::vector<std::array<int, 6>>& pieces)
         pieces.push_back(e);
         const Fields p = readVti(file.parent_path() / piece.at("Source"));
         if (p.extent != e) throw std::runtime_error(piece.at("Source") + "'s extent is not the one the .pvti lists");
-        if (p.origin != out.origin || p.spacing != out.spacing) throw std::runtime_error(piece.at("Source") + " has another origin or spacing");
+        if (p.origin != out.origin || p.spacing != out.spacing)
+            throw std::runtime_error(piece.at("Source") + " has another origin or spacing");
         place(p.velocity, 3, e, w, out.velocity);
         place(p.pressure, 1, e, w, out.pressure);
         place(p.solid, 1, e, w, out.solid);
@@ -128,7 +131,8 @@ std::vector<int> coverage(const std::vector<std::array<int, 6>>& pieces, const s
             if (e[2 * d] < whole[2 * d] || e[2 * d + 1] > whole[2 * d + 1] || e[2 * d + 1] <= e[2 * d]) return {};
         for (int k = e[4]; k < e[5]; ++k)
             for (int j = e[2]; j < e[3]; ++j)
-                for (int i = e[0]; i < e[1]; ++i) ++count[std::size_t(i) + std::size_t(whole[1]) * (std::size_t(j) + std::size_t(whole[3]) * std::size_t(k))];
+                for (int i = e[0]; i < e[1]; ++i)
+                    ++count[std::size_t(i) + std::size_t(whole[1]) * (std::size_t(j) + std::size_t(whole[3]) * std::size_t(k))];
     }
     return count;
 }
