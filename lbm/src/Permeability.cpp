@@ -496,14 +496,15 @@ RunOutcome runTensor(const CaseOptions& options, const Dictionary& dict, LbmSett
     }
     // On N ranks each axis's run has its own window, cut normal to it: the solid is read again
     // for an axis whose cut is not that of `solid` (read for the flow along x).
-    Solid current;
+    std::array<std::optional<Solid>, 3> reread; // kept for the fields of each axis
+    const auto solidAlong = [&](int axis) -> const Solid& { return reread[static_cast<std::size_t>(axis)] ? *reread[static_cast<std::size_t>(axis)] : solid; };
     const GridAlong gridAlong = [&](int axis) -> std::pair<const VoxelGrid*, std::optional<LatticeWindow>> {
-        if (!solid.window || decompositionAxis(solid.window->wholeCells, axis) == solid.window->axis)
-            return {&grid, solid.window};
-        LbmSettings along = settings;
-        along.solver.flowAxis = axis;
-        current = readSolid(options, dict, along, voxeliseSurface, false);
-        return {&current.grid, current.window};
+        if (solid.window && decompositionAxis(solid.window->wholeCells, axis) != solid.window->axis) {
+            LbmSettings along = settings;
+            along.solver.flowAxis = axis;
+            reread[static_cast<std::size_t>(axis)] = readSolid(options, dict, along, voxeliseSurface, false);
+        }
+        return {&solidAlong(axis).grid, solidAlong(axis).window};
     };
     const std::filesystem::path out = options.caseDir / "postProcessing" / "lbmPermeability";
     const InterruptGuard guard;
@@ -515,12 +516,13 @@ RunOutcome runTensor(const CaseOptions& options, const Dictionary& dict, LbmSett
     }
     if (result.interrupted()) return RunOutcome::Interrupted;
     const Json ranks = ranksJson(result.axes[2].lattice);
-    if (comm::rank() != 0) return RunOutcome::Finished;
-    if (settings.writeFields)
+    if (settings.writeFields) // every rank its piece in a parallel run
         for (int a = 0; a < 3; ++a)
             if (result.axes[a].percolating)
-                writeFields(out / ("fields-" + std::string(axisNames.name(a)) + ".vti"), grid, result.axes[a],
-                            settings.surface ? settings.boundsLower : Vec3{});
+                writeFields(out / ("fields-" + std::string(axisNames.name(a)) + ".vti"),
+                            fieldPiece(solidAlong(a).grid, result.axes[a], settings.surface ? settings.boundsLower : Vec3{},
+                                       solidAlong(a).window));
+    if (comm::rank() != 0) return RunOutcome::Finished;
     Json json = permeabilityTensorJson(result, settings);
     addMemoryJson(json, solid.memory);
     json.update(ranks);
@@ -561,8 +563,9 @@ RunOutcome runLbmPermeability(const CaseOptions& options, bool restart, const Su
     if (result.lattice.interrupted) writeCheckpoint(checkpoint, key, *result.lattice.restart); // each rank its own
     if (result.lattice.converged) std::filesystem::remove(checkpoint);
     const Json ranks = ranksJson(result.lattice);
+    if (result.percolating && settings.writeFields) // every rank its piece in a parallel run
+        writeFields(out / "fields.vti", fieldPiece(grid, result, settings.surface ? settings.boundsLower : Vec3{}, solid.window));
     if (comm::rank() != 0) return result.lattice.interrupted ? RunOutcome::Interrupted : RunOutcome::Finished;
-    if (result.percolating && settings.writeFields) writeFields(out / "fields.vti", grid, result, settings.surface ? settings.boundsLower : Vec3{});
     Json json = permeabilityJson(result, settings);
     addMemoryJson(json, solid.memory);
     json.update(ranks);

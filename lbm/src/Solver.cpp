@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <vector>
 #include <sstream>
 
@@ -131,16 +132,19 @@ public:
     /// Lattice pressure gradient -c_s^2 (rho_2 - rho_1) / L between the sample's faces.
     double gradient(const std::vector<double>& density) const
     {
+        // Sums of rho - 1, not of rho: the drop between the planes is a small difference of
+        // densities near 1, and summed as deviations it keeps its digits whatever the order of
+        // the sums (a parallel run splits each layer's sum among the ranks).
         std::vector<double> sum(count_.size(), 0.0);
-        for (std::size_t n = 0; n < layerOfNode_.size(); ++n) sum[static_cast<std::size_t>(layerOfNode_[n])] += density[n];
+        for (std::size_t n = 0; n < layerOfNode_.size(); ++n) sum[static_cast<std::size_t>(layerOfNode_[n])] += density[n] - 1.0;
         comm::sum(sum.data(), sum.size());
-        std::array<double, 2> rho{};
+        std::array<double, 2> deviation{};
         for (int p = 0; p < 2; ++p) {
             const auto lo = static_cast<std::size_t>(below_[p]);
             // Every layer holds fluid: the buffers are empty, and the sample percolates.
-            rho[p] = (1 - above_[p]) * sum[lo] / count_[lo] + above_[p] * sum[lo + 1] / count_[lo + 1];
+            deviation[p] = (1 - above_[p]) * sum[lo] / count_[lo] + above_[p] * sum[lo + 1] / count_[lo + 1];
         }
-        return D3Q19::cs2 * (rho[0] - rho[1]) / (position_[1] - position_[0]);
+        return D3Q19::cs2 * (deviation[0] - deviation[1]) / (position_[1] - position_[0]);
     }
     /// The momentum summed over the sample's nodes / the sample's cells (the superficial
     /// velocity, each component), and the sample's tortuosity <|u|> / <u_flow>.
@@ -208,20 +212,14 @@ FlowMoments allRanks(FlowMoments m)
     return m;
 }
 
-/// A field with `per` values per node of every rank, in the order of `cells` (each rank's node
-/// cells), on rank 0; the other ranks' fields are emptied.
-void gatherInCellOrder(std::vector<double>& field, int per, const std::vector<std::int64_t>& allCells)
+/// The layers of the sample (`input`) whose fields this rank keeps: all of them on one rank; in
+/// a parallel run its window's own layers (cut normal to the flow, so no buffer among them).
+FieldLayers keptLayers(const LatticeGeometry& geometry, const LatticeGeometry& input)
 {
-    const std::vector<double> all = comm::gather(field);
-    field.clear();
-    if (comm::rank() != 0) return;
-    std::vector<std::size_t> order(allCells.size());
-    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return allCells[a] < allCells[b]; });
-    field.resize(all.size());
-    const auto p = static_cast<std::size_t>(per);
-    for (std::size_t i = 0; i < order.size(); ++i)
-        for (std::size_t v = 0; v < p; ++v) field[p * i + v] = all[p * order[i] + v];
+    if (!geometry.window) return {2, 0, input.cells[2]};
+    const LatticeWindow& w = *geometry.window;
+    const int first = w.firstLayer + w.own[0];
+    return {w.axis, first, first + w.own[1] - w.own[0]};
 }
 
 /// The lattice a run steps: `input` with the pressure drive's buffers added before and after it
@@ -397,22 +395,13 @@ LatticeSolution solveLatticePermeability(const LatticeGeometry& input, const Sol
     }
     out.wallTime = std::chrono::duration<double>(Clock::now() - start).count();
     out.mlups = stepSeconds > 0 ? static_cast<double>(out.fluidNodes) * (out.steps - firstStep) / stepSeconds * 1e-6 : 0;
-    if (s.keepFields) {
+    if (s.keepFields) { // each rank its own nodes, in cell order (ResultFiles.cpp writes them as a piece)
         kernel->fields(out.velocity, out.density);
-        std::vector<std::int64_t> cells;
-        if (distributed)
-            for (std::size_t n = 0; n < kernel->nodeCount(); ++n)
-                cells.push_back(static_cast<std::int64_t>(geometry.wholeCell(static_cast<std::size_t>(lattice->cellOfNode()[n]))));
         if (sample) {
             sample->keepSample(out.velocity, 3);
             sample->keepSample(out.density, 1);
-            if (distributed) sample->keepSample(cells, 1);
         }
-        if (distributed) { // on rank 0, in cell order as on one rank
-            const std::vector<std::int64_t> allCells = comm::gather(cells);
-            gatherInCellOrder(out.velocity, 3, allCells);
-            gatherInCellOrder(out.density, 1, allCells);
-        }
+        out.fieldLayers = keptLayers(geometry, input);
     }
     return out;
 }
