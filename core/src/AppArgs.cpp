@@ -45,18 +45,27 @@ int runApp(CLI::App& app, int argc, char** argv, const std::function<void()>& bo
     try {
         body();
         return 0;
+    } catch (const std::exception&) {
+        const AppFailure failure = describeFailure(app.get_name(), std::current_exception());
+        std::cerr << failure.message << '\n';
+        return failure.exitCode;
+    }
+}
+
+AppFailure describeFailure(const std::string& appName, const std::exception_ptr& error)
+{
+    try {
+        std::rethrow_exception(error);
     } catch (const Error& e) {
-        std::cerr << "Error: " << e.what() << '\n';
-        return 1;
+        return {"Error: " + std::string(e.what()), 1};
     } catch (const std::bad_alloc&) {
         // The apps estimate their memory before they allocate (Memory.hpp); this is what escaped it.
-        std::cerr << "Error: " << app.get_name() << ": out of memory after reaching " << formatBytes(peakResidentBytes())
-                  << " resident; lower the resolution (or background, surfaceLevel), use precision float, or run on a "
-                     "machine with more memory.\n";
-        return 1;
+        return {"Error: " + appName + ": out of memory after reaching " + formatBytes(peakResidentBytes()) +
+                    " resident; lower the resolution (or background, surfaceLevel), use precision float, or run on a "
+                    "machine with more memory.",
+                1};
     } catch (const std::exception& e) {
-        std::cerr << "Error: " << app.get_name() << ": unexpected failure: " << e.what() << '\n';
-        return 1;
+        return {"Error: " + appName + ": unexpected failure: " + e.what(), 1};
     }
 }
 

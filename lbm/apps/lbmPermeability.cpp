@@ -8,6 +8,7 @@
 #include "packfoam/lbm/Permeability.hpp"
 #include "packfoam/pores/SurfaceVoxeliser.hpp"
 
+#include <exception>
 #include <iostream>
 #include <optional>
 
@@ -37,8 +38,20 @@ int main(int argc, char** argv)
             packfoam::setQuiet(true);
             std::cerr.rdbuf(nullptr);
         }
-        interrupted = packfoam::lbm::runLbmPermeability(options, restart, packfoam::pores::voxeliseStl) ==
-                      packfoam::lbm::RunOutcome::Interrupted;
+        try {
+            interrupted = packfoam::lbm::runLbmPermeability(options, restart, packfoam::pores::voxeliseStl) ==
+                          packfoam::lbm::RunOutcome::Interrupted;
+        } catch (const std::exception&) {
+            // An error every rank raised is the run's: rank 0 says it once (runApp) and all exit
+            // as one process would. One raised on some ranks only leaves the others waiting in
+            // their next collective: this rank says it, naming itself, and ends them all.
+            if (packfoam::lbm::worldSize() == 1 || packfoam::lbm::everyRankFailed()) throw;
+            const packfoam::AppFailure failure = packfoam::describeFailure(app.get_name(), std::current_exception());
+            std::cerr.rdbuf(stderrBuffer);
+            std::cerr << "rank " << packfoam::lbm::worldRank() << " of " << packfoam::lbm::worldSize() << ": "
+                      << failure.message << std::endl;
+            packfoam::lbm::abortAllRanks(failure.exitCode);
+        }
     });
     std::cerr.rdbuf(stderrBuffer);
     ranks.reset();

@@ -1,6 +1,8 @@
 // Ctrl-C during a run: the first SIGINT asks the run to stop at its next check (it then writes a
-// checkpoint), a second ends the process at once. In a parallel run SIGTERM does the same: mpirun
-// passes a Ctrl-C on to the ranks as SIGTERM.
+// checkpoint), a second ends the process at once. In a parallel run SIGTERM and SIGUSR1 do the
+// same: mpirun (OpenMPI 4) turns a Ctrl-C into SIGTERM to the ranks, followed by SIGKILL
+// odls_base_sigkill_timeout (1 s) later, and forwards SIGUSR1 as it is, with no SIGKILL after it
+// (docs/lbm.md, "Parallel runs").
 #pragma once
 
 namespace packfoam::lbm {
@@ -17,6 +19,7 @@ public:
 private:
     void (*previous_)(int);
     void (*previousTerm_)(int) = nullptr;
+    void (*previousUsr1_)(int) = nullptr;
 };
 
 /// Whether SIGINT or requestStop() asked the run to stop.

@@ -7,9 +7,11 @@
 #include "packfoam/core/Error.hpp"
 #include "packfoam/core/Log.hpp"
 
+#include <chrono>
 #include <cstdlib>
 #include <cstring>
 #include <string>
+#include <thread>
 
 #if defined(PACKFOAM_HAVE_MPI)
 #include <mpi.h>
@@ -21,6 +23,11 @@ namespace {
 
 int worldRank_ = 0;
 int worldSize_ = 1;
+#if defined(PACKFOAM_HAVE_MPI)
+/// A copy of the world for everyRankFailed alone, so that its barrier can never match a
+/// collective of the run that some rank is still waiting in.
+MPI_Comm failureComm_ = MPI_COMM_NULL;
+#endif
 
 /// Whether a launcher (mpirun, mpiexec, srun) started this process: OpenMPI, PMIx and MPICH
 /// (Hydra, Slurm's PMI) each set one of these in every rank's environment.
@@ -62,6 +69,7 @@ ParallelRun::ParallelRun(bool parallel)
     started_ = true;
     MPI_Comm_rank(MPI_COMM_WORLD, &worldRank_);
     MPI_Comm_size(MPI_COMM_WORLD, &worldSize_);
+    MPI_Comm_dup(MPI_COMM_WORLD, &failureComm_);
 #else
     throw InputError("-parallel: this lbmPermeability was built without MPI (CMake found no MPI, or PACKFOAM_MPI is OFF); "
                      "install libopenmpi-dev (etc/packages) and rebuild, or run without -parallel.");
@@ -71,7 +79,10 @@ ParallelRun::ParallelRun(bool parallel)
 ParallelRun::~ParallelRun()
 {
 #if defined(PACKFOAM_HAVE_MPI)
-    if (started_) MPI_Finalize();
+    if (started_) {
+        MPI_Comm_free(&failureComm_);
+        MPI_Finalize();
+    }
 #endif
     worldRank_ = 0;
     worldSize_ = 1;
@@ -79,6 +90,34 @@ ParallelRun::~ParallelRun()
 
 int worldRank() { return worldRank_; }
 int worldSize() { return worldSize_; }
+
+bool everyRankFailed()
+{
+#if defined(PACKFOAM_HAVE_MPI)
+    if (worldSize_ == 1) return true;
+    MPI_Request request = MPI_REQUEST_NULL;
+    MPI_Ibarrier(failureComm_, &request);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(failureAgreementSeconds);
+    for (;;) {
+        int arrived = 0;
+        MPI_Test(&request, &arrived, MPI_STATUS_IGNORE);
+        if (arrived) return true;
+        // Left pending: the caller aborts.
+        if (std::chrono::steady_clock::now() > deadline) return false;
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+#else
+    return true;
+#endif
+}
+
+void abortAllRanks(int code)
+{
+#if defined(PACKFOAM_HAVE_MPI)
+    if (worldSize_ > 1) MPI_Abort(MPI_COMM_WORLD, code);
+#endif
+    std::exit(code);
+}
 
 namespace comm {
 

@@ -353,6 +353,22 @@ void checkRestartRanks(const std::filesystem::path& out, const std::filesystem::
                      "mpirun), or run without -restart.");
 }
 
+/// Refuses a parallel restart whose ranks' checkpoints were written at different steps: they come
+/// from different stops, as when a rank was killed while it wrote its own (mpirun sends SIGKILL
+/// a second after the SIGTERM of a Ctrl-C) and kept the one of an earlier stop.
+void checkRestartSteps(const std::filesystem::path& out, long steps)
+{
+    if (!comm::distributed()) return;
+    const long first = -static_cast<long>(comm::max(-static_cast<double>(steps)));
+    const long last = static_cast<long>(comm::max(static_cast<double>(steps)));
+    if (first == last) return;
+    const std::string files = (out / ("checkpoint-rank*-of-" + std::to_string(comm::size()) + ".bin")).string();
+    throw InputError(files + ": the ranks' checkpoints were written at different steps (" + std::to_string(first) + " to " +
+                     std::to_string(last) + "), by different stops: a rank stopped before it had written its own keeps an "
+                     "earlier one. Remove them and run without -restart; stop a parallel run with 'kill -USR1' to mpirun, "
+                     "which leaves the ranks all the time they need (docs/lbm.md, \"Parallel runs\").");
+}
+
 /// flowDirection all: the three runs, their fields (fields-x.vti, ...) and permeability.json;
 /// nothing is written when a run is interrupted.
 RunOutcome runTensor(const CaseOptions& options, const Dictionary& dict, LbmSettings settings, const Solid& solid)
@@ -411,6 +427,7 @@ RunOutcome runLbmPermeability(const CaseOptions& options, bool restart, const Su
     if (restart) {
         checkRestartRanks(out, checkpoint);
         settings.solver.restart = readCheckpoint(checkpoint, key);
+        checkRestartSteps(out, settings.solver.restart->steps);
         info("restarting from " + checkpoint.string() + " at step " + std::to_string(settings.solver.restart->steps));
     }
     const InterruptGuard guard;

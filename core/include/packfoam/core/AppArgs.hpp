@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <exception>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -26,5 +27,14 @@ void addCaseOptions(CLI::App& app, CaseOptions& options);
 /// then runs `body`. Returns the exit code: 0, 1 when body throws (message on stderr as
 /// "Error: ..."), 2 for a usage error.
 int runApp(CLI::App& app, int argc, char** argv, const std::function<void()>& body);
+
+/// What runApp prints for an exception that escaped the body of app `appName` (one or more
+/// lines, the first "Error: ...", no final newline) and the exit code it returns for it.
+struct AppFailure {
+    std::string message;
+    int exitCode = 1;
+};
+/// `error`: an Error, std::bad_alloc or other std::exception; anything else is rethrown.
+AppFailure describeFailure(const std::string& appName, const std::exception_ptr& error);
 
 } // namespace packfoam
