@@ -19,7 +19,9 @@ int main(int argc, char** argv)
                  "writes postProcessing/lbmPermeability/{permeability.json,fields.vti}.\n"
                  "Ctrl-C stops at the next check and writes checkpoint.bin; -restart continues from it "
                  "(exit code 130 after an interrupted run).\n"
-                 "In parallel: mpirun -np N lbmPermeability -parallel -case DIR (each rank steps a slab of the lattice).",
+                 "In parallel: mpirun -np N lbmPermeability -parallel -case DIR (each rank steps a slab of the lattice); "
+                 "stop it with kill -USR1 <pid of mpirun> (exit code 130; Ctrl-C on mpirun exits 1 and gives the ranks "
+                 "1 s to write their checkpoints).",
                  "lbmPermeability"};
     packfoam::CaseOptions options;
     packfoam::addCaseOptions(app, options);

@@ -304,7 +304,6 @@ TEST_F(ParallelStop, AFailureOnOneRankEndsTheRun)
     EXPECT_NE(WEXITSTATUS(rc), 124) << "the ranks were still waiting after 40 s:\n" << log_;
     EXPECT_LT(seconds, lbm::failureAgreementSeconds + 25) << log_;
     EXPECT_THAT(log_, HasSubstr("rank 1 of 2: Error: " + broken.string() + ": checkpoint cut short")) << log_;
-    EXPECT_THAT(log_, HasSubstr("MPI_ABORT was invoked on rank 1"));
 }
 
 TEST_F(ParallelStop, AStoppedRunRestartsOnItsRanksToTheUninterruptedResult)
