@@ -1,6 +1,7 @@
-// MPI behind ParallelRun (Parallel.hpp) and the collectives of Communicator.hpp: the only file
-// that includes mpi.h. Built without MPI (PACKFOAM_HAVE_MPI unset), every operation is that of
-// one rank and -parallel is refused.
+// MPI behind ParallelRun (Parallel.hpp), the end of a run after an error (everyRankFailed,
+// abortAllRanks) and the collectives of Communicator.hpp: the only file that includes mpi.h.
+// Built without MPI (PACKFOAM_HAVE_MPI unset), every operation is that of one rank and
+// -parallel is refused.
 #include "packfoam/lbm/Parallel.hpp"
 
 #include "Communicator.hpp"
