@@ -8,6 +8,7 @@
 #include "packfoam/lbm/Permeability.hpp"
 #include "packfoam/pores/SurfaceVoxeliser.hpp"
 
+#include <exception>
 #include <iostream>
 #include <optional>
 
@@ -18,7 +19,9 @@ int main(int argc, char** argv)
                  "writes postProcessing/lbmPermeability/{permeability.json,fields.vti}.\n"
                  "Ctrl-C stops at the next check and writes checkpoint.bin; -restart continues from it "
                  "(exit code 130 after an interrupted run).\n"
-                 "In parallel: mpirun -np N lbmPermeability -parallel -case DIR (each rank steps a slab of the lattice).",
+                 "In parallel: mpirun -np N lbmPermeability -parallel -case DIR (each rank steps a slab of the lattice); "
+                 "stop it with kill -USR1 <pid of mpirun> (exit code 130; Ctrl-C on mpirun exits 1 and gives the ranks "
+                 "1 s to write their checkpoints).",
                  "lbmPermeability"};
     packfoam::CaseOptions options;
     packfoam::addCaseOptions(app, options);
@@ -37,8 +40,20 @@ int main(int argc, char** argv)
             packfoam::setQuiet(true);
             std::cerr.rdbuf(nullptr);
         }
-        interrupted = packfoam::lbm::runLbmPermeability(options, restart, packfoam::pores::voxeliseStl) ==
-                      packfoam::lbm::RunOutcome::Interrupted;
+        try {
+            interrupted = packfoam::lbm::runLbmPermeability(options, restart, packfoam::pores::voxeliseStl) ==
+                          packfoam::lbm::RunOutcome::Interrupted;
+        } catch (const std::exception&) {
+            // An error every rank raised is the run's: rank 0 says it once (runApp) and all exit
+            // as one process would. One raised on some ranks only leaves the others waiting in
+            // their next collective: this rank says it, naming itself, and ends them all.
+            if (packfoam::lbm::worldSize() == 1 || packfoam::lbm::everyRankFailed()) throw;
+            const packfoam::AppFailure failure = packfoam::describeFailure(app.get_name(), std::current_exception());
+            std::cerr.rdbuf(stderrBuffer);
+            std::cerr << "rank " << packfoam::lbm::worldRank() << " of " << packfoam::lbm::worldSize() << ": "
+                      << failure.message << std::endl;
+            packfoam::lbm::abortAllRanks(failure.exitCode);
+        }
     });
     std::cerr.rdbuf(stderrBuffer);
     ranks.reset();
