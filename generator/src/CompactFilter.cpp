@@ -142,6 +142,101 @@ private:
     std::array<std::vector<int>, 3> top_; ///< per axis: highest occupied layer of each column
 };
 
+/// For each axis a, the compacted spheres projected along a onto a fine grid of squares
+/// ("pixels") over the other two axes: each pixel keeps the highest top on a of the spheres
+/// whose square (extent on the other two axes) meets it, and which sphere that is. Spheres
+/// whose open squares overlap share a pixel, so the highest top over the pixels a sphere's
+/// square meets bounds its plane from above; where the sphere holding that top overlaps it on
+/// the other two axes and lies below it, the bound is the plane (a height map). Pixels are
+/// half the largest radius wide; finer ones answer more searches and cost more to read.
+class ProjectedTops {
+public:
+    struct Highest {
+        double top = -std::numeric_limits<double>::infinity();
+        std::int32_t sphere = -1; ///< -1: no sphere meets the square
+    };
+
+    ProjectedTops(const Vec3& extent, double rMax, std::size_t spheres)
+    {
+        double size = rMax / 2;
+        const double most = std::max(double(1 << 20), 2.0 * static_cast<double>(spheres));
+        for (int a = 0; a < 3; ++a)
+            size = std::max(size, std::sqrt(extent[(a + 1) % 3] * extent[(a + 2) % 3] / most));
+        size_ = size;
+        for (int a = 0; a < 3; ++a) {
+            for (int k = 0; k < 2; ++k)
+                count_[a][k] = std::max(1, static_cast<int>(std::ceil(extent[(a + 1 + k) % 3] / size_)));
+            const std::size_t n = static_cast<std::size_t>(count_[a][0]) * count_[a][1];
+            top_[a].assign(n, -std::numeric_limits<double>::infinity());
+            sphere_[a].assign(n, -1);
+        }
+    }
+
+    void insert(std::int32_t i, const Sphere& s)
+    {
+        for (int a = 0; a < 3; ++a) {
+            const double top = s.centre[a] + s.radius;
+            const Square q = square(a, s.centre, s.radius);
+            for (int v = q.lo[1]; v <= q.hi[1]; ++v)
+                for (int u = q.lo[0]; u <= q.hi[0]; ++u) {
+                    const std::size_t p = pixel(a, u, v);
+                    if (top > top_[a][p]) {
+                        top_[a][p] = top;
+                        sphere_[a][p] = i;
+                    }
+                }
+        }
+    }
+
+    /// The highest top on axis a over the pixels that the square of half-width r about
+    /// `centre` (on the other two axes) meets.
+    Highest highest(int a, const Vec3& centre, double r) const
+    {
+        const Square q = square(a, centre, r);
+        Highest h;
+        for (int v = q.lo[1]; v <= q.hi[1]; ++v)
+            for (int u = q.lo[0]; u <= q.hi[0]; ++u) {
+                const std::size_t p = pixel(a, u, v);
+                if (top_[a][p] > h.top) {
+                    h.top = top_[a][p];
+                    h.sphere = sphere_[a][p];
+                }
+            }
+        return h;
+    }
+
+private:
+    struct Square {
+        std::array<int, 2> lo, hi;
+    };
+    int coordinate(int a, int k, double x) const
+    {
+        const double c = std::floor(x / size_);
+        if (!(c > 0))
+            return 0;
+        return c >= count_[a][k] ? count_[a][k] - 1 : static_cast<int>(c);
+    }
+    Square square(int a, const Vec3& centre, double r) const
+    {
+        Square q;
+        for (int k = 0; k < 2; ++k) {
+            const double x = centre[(a + 1 + k) % 3];
+            q.lo[k] = coordinate(a, k, x - r);
+            q.hi[k] = coordinate(a, k, x + r);
+        }
+        return q;
+    }
+    std::size_t pixel(int a, int u, int v) const
+    {
+        return static_cast<std::size_t>(v) * count_[a][0] + u;
+    }
+
+    double size_ = 0;
+    std::array<std::array<int, 2>, 3> count_{};
+    std::array<std::vector<double>, 3> top_;
+    std::array<std::vector<std::int32_t>, 3> sphere_;
+};
+
 /// Algorithm 1, with z_new drawn from u(z_min, z_min + noise) (the paper writes y_new twice).
 std::vector<Sphere> layOut(const std::array<std::size_t, 3>& n, const RadiusSampler& sampleRadius,
                            double noise, Rng& rng)
@@ -254,7 +349,8 @@ class Compaction {
 public:
     Compaction(std::vector<Sphere>& spheres, const Box& box, const CompactFilterCoeffs& coeffs)
         : s_(spheres), coeffs_(coeffs), rMax_(largestRadius(spheres)),
-          grid_(extent(spheres, box), rMax_, spheres.size()), reach_(rMax_)
+          grid_(extent(spheres, box), rMax_, spheres.size()),
+          tops_(extent(spheres, box), rMax_, spheres.size()), reach_(rMax_)
     {
     }
 
@@ -301,6 +397,7 @@ public:
             }
         }
         grid_.insert(static_cast<std::int32_t>(m), me);
+        tops_.insert(static_cast<std::int32_t>(m), me);
         return moves;
     }
 
@@ -444,22 +541,40 @@ private:
         leave_ = {lx, ly, lz};
     }
 
-    /// Nothing within reach on axis a: the plane from the column of cells below the sphere.
+    /// Whether compacted sphere o can set the plane of axis a of the sphere `me` with extent
+    /// [lo, hi]: it overlaps it on the other two axes and lies below it on a. Branch-free.
+    static bool holdsBelow(int a, const Sphere& o, const Sphere& me, const Vec3& lo, const Vec3& hi)
+    {
+        const int b = (a + 1) % 3, c = (a + 2) % 3;
+        return (o.centre[b] + o.radius > lo[b]) & (o.centre[b] - o.radius < hi[b]) &
+               (o.centre[c] + o.radius > lo[c]) & (o.centre[c] - o.radius < hi[c]) &
+               (o.centre[a] < me.centre[a]);
+    }
+
+    /// Nothing within reach on axis a: the plane over every compacted sphere. The height map
+    /// answers when the sphere holding the highest top over the sphere's square can set the
+    /// plane (57 % of the searches for 10^5 spheres); otherwise the column of cells below
+    /// the sphere is searched.
     void searchColumnBelow(int a, const Sphere& me, const Vec3& lo, const Vec3& hi, double& plane) const
     {
+        const ProjectedTops::Highest h = tops_.highest(a, me.centre, me.radius);
+        if (h.sphere < 0)
+            return; // no compacted sphere overlaps the sphere on the other two axes
+        if (holdsBelow(a, s_[static_cast<std::size_t>(h.sphere)], me, lo, hi)) {
+            plane = std::max(plane, h.top);
+            return;
+        }
         Vec3 qlo = lo, qhi = hi;
         const int b = (a + 1) % 3, c = (a + 2) % 3;
         qlo[b] -= rMax_;
         qlo[c] -= rMax_;
         qhi[b] += rMax_;
         qhi[c] += rMax_;
+        // No sphere that can set the plane has its centre above h.top (its top is at most that).
         grid_.forEachBelow(
-            a, std::min(me.centre[a], regionLo_[a] + rMax_), qlo, qhi,
+            a, std::min({me.centre[a], regionLo_[a] + rMax_, h.top}), qlo, qhi,
             [&](const Sphere& o) { // branch-free, as in gather(); plane >= 0 (the box face)
-                const bool below = (o.centre[b] + o.radius > lo[b]) & (o.centre[b] - o.radius < hi[b]) &
-                                   (o.centre[c] + o.radius > lo[c]) & (o.centre[c] - o.radius < hi[c]) &
-                                   (o.centre[a] < me.centre[a]);
-                plane = std::max(plane, below ? o.centre[a] + o.radius : 0.0);
+                plane = std::max(plane, holdsBelow(a, o, me, lo, hi) ? o.centre[a] + o.radius : 0.0);
             },
             [&](double top) { return top <= plane; });
     }
@@ -468,6 +583,7 @@ private:
     const CompactFilterCoeffs& coeffs_;
     double rMax_;
     CompactedGrid grid_;
+    ProjectedTops tops_;
     /// How far below the sphere the candidates are gathered [m]. Any reach gives the same
     /// packing; a larger one means fewer gathers but more candidates crossing the sphere.
     /// The largest radius was among the fastest measured (docs/benchmarks.md, 21 December
