@@ -329,10 +329,9 @@ namespace {
 /// Algorithm 2, one sphere at a time in layout order, over the grid of those already
 /// compacted. Candidates are gathered once for a region reaching `reach` below the sphere; a
 /// plane found inside it is exact (every sphere that can set a higher plane is a candidate),
-/// otherwise the column below is searched. Leaving the region re-gathers. Far from what will
-/// hold it (a gap of three reaches or more: the next move along that axis leaves any region
-/// gathered now) the sphere takes its planes from the columns below alone and gathers
-/// nothing; this cut the gathers from 9.8 to 2.9 per sphere (docs/benchmarks.md).
+/// otherwise the column below is searched (the height map first). Leaving the region
+/// re-gathers. Far from what will hold it (a gap of two reaches or more) the sphere takes its
+/// planes from the columns below alone and gathers nothing (docs/benchmarks.md).
 ///
 /// The moves are the paper's, but the planes are recomputed only where a move can change
 /// them, so the packing is, bit for bit, the one that recomputing them after every move gives
@@ -420,9 +419,12 @@ private:
     }
 
     double gapOf(const Sphere& me, int a) const { return me.centre[a] - me.radius - plane_[a]; }
-    /// A gap at which the next move along its axis leaves any region gathered now: from
-    /// there on the sphere is far from what will hold it on that axis.
-    double farGap() const { return 3 * reach_; }
+    /// A gap from which on the sphere takes its planes from the columns and gathers nothing.
+    /// Any value gives the same packing. At three reaches the next move along that axis
+    /// leaves any region gathered now; with the height map answering most column searches,
+    /// two reaches was faster (0.5 to 2 within 5 % of each other, 3 about 10 % slower at
+    /// 10^5; docs/benchmarks.md).
+    double farGap() const { return 2 * reach_; }
 
     /// Far from what will hold it, the sphere takes its planes straight from the columns below
     /// it, and gathers no candidates: the next move would leave their region. The plane of
