@@ -148,7 +148,10 @@ private:
 /// whose open squares overlap share a pixel, so the highest top over the pixels a sphere's
 /// square meets bounds its plane from above; where the sphere holding that top overlaps it on
 /// the other two axes and lies below it, the bound is the plane (a height map). Pixels are
-/// half the largest radius wide; finer ones answer more searches and cost more to read.
+/// half the largest radius wide (wider where a map would exceed max(2^20, 2n) pixels for n
+/// spheres); a third or a whole radius, or keeping the three highest tops of each pixel
+/// (about 90 % of the searches answered instead of 60 %), were no faster
+/// (docs/benchmarks.md).
 class ProjectedTops {
 public:
     struct Highest {
@@ -165,7 +168,8 @@ public:
         size_ = size;
         for (int a = 0; a < 3; ++a) {
             for (int k = 0; k < 2; ++k)
-                count_[a][k] = std::max(1, static_cast<int>(std::ceil(extent[(a + 1 + k) % 3] / size_)));
+                count_[a][k] =
+                    std::max(1, static_cast<int>(std::ceil(extent[(a + 1 + k) % 3] / size_)));
             const std::size_t n = static_cast<std::size_t>(count_[a][0]) * count_[a][1];
             top_[a].assign(n, -std::numeric_limits<double>::infinity());
             sphere_[a].assign(n, -1);
@@ -555,7 +559,7 @@ private:
 
     /// Nothing within reach on axis a: the plane over every compacted sphere. The height map
     /// answers when the sphere holding the highest top over the sphere's square can set the
-    /// plane (57 % of the searches for 10^5 spheres); otherwise the column of cells below
+    /// plane (62 % of the searches for 10^5 spheres); otherwise the column of cells below
     /// the sphere is searched.
     void searchColumnBelow(int a, const Sphere& me, const Vec3& lo, const Vec3& hi, double& plane) const
     {
