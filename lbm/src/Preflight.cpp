@@ -183,16 +183,19 @@ MemoryEstimate estimateLatticeMemory(std::array<int, 3> cells, double fluidFract
 namespace {
 
 /// What the ranks of a parallel run on this machine take of the whole run's estimate: each rank
-/// holds its slab, about 1/N of the lattice, and the machine's memory is shared by its ranks.
-MemoryEstimate onThisMachine(const MemoryEstimate& e)
+/// holds its window, about 1/N of the lattice, and the machine's memory is shared by its ranks;
+/// with the words that say so in a refusal ("" on one rank). Collective.
+struct MachineShare {
+    MemoryEstimate estimate;
+    std::string words;
+};
+MachineShare onThisMachine(const MemoryEstimate& e)
 {
-    if (!comm::distributed()) return e;
-    const double share = static_cast<double>(comm::ranksOnThisMachine()) / comm::size();
-    MemoryEstimate out;
-    for (const MemoryItem& item : e.items)
-        out.add(item.what + " (" + std::to_string(comm::ranksOnThisMachine()) + " of " + std::to_string(comm::size()) +
-                    " ranks' share)",
-                item.bytes * share);
+    if (!comm::distributed()) return {e, ""};
+    const int here = comm::ranksOnThisMachine();
+    MachineShare out;
+    for (const MemoryItem& item : e.items) out.estimate.add(item.what, item.bytes * here / comm::size());
+    out.words = "; the share of the " + std::to_string(here) + " of " + std::to_string(comm::size()) + " ranks on this machine";
     return out;
 }
 
@@ -213,10 +216,11 @@ MemoryEstimate checkPackingMemory(const Packing& packing, const LbmSettings& s, 
     const double cutLinks = s.interpolation ? linksPerArea * area / (h * h) : 0;
     const double fluid = std::clamp(1 - packing.volumeFraction(), 0.0, 1.0);
     const MemoryEstimate e = estimateLatticeMemory(cells, fluid, cutLinks, s, restart);
+    const MachineShare here = onThisMachine(e);
     if (const auto available = availableMemory())
-        checkMemory(onThisMachine(e), *available, keyWhere(dict, "resolution"),
+        checkMemory(here.estimate, *available, keyWhere(dict, "resolution"),
                     "lbmPermeability: resolution " + std::to_string(s.resolution) + " (" + std::to_string(cells[0]) + " x " +
-                        std::to_string(cells[1]) + " x " + std::to_string(cells[2]) + " cells, " + std::string(precisionNames.name(s.solver.precision)) + ")",
+                        std::to_string(cells[1]) + " x " + std::to_string(cells[2]) + " cells, " + std::string(precisionNames.name(s.solver.precision)) + here.words + ")",
                     memoryFix(packing.box.length, cells, fluid, cutLinks, true, s, restart, available->bytes));
     return e;
 }
@@ -225,11 +229,12 @@ MemoryEstimate checkBoxMemory(const Vec3& length, std::array<int, 3> cells, doub
                               const LbmSettings& s, const Dictionary& dict, bool restart)
 {
     const MemoryEstimate e = estimateLatticeMemory(cells, fluidFraction, 0, s, restart);
+    const MachineShare here = onThisMachine(e);
     if (const auto available = availableMemory())
-        checkMemory(onThisMachine(e), *available, keyWhere(dict, scalable ? "resolution" : "image"),
+        checkMemory(here.estimate, *available, keyWhere(dict, scalable ? "resolution" : "image"),
                     std::string("lbmPermeability: ") + (scalable ? "resolution " + std::to_string(s.resolution) : "the image") +
                         " (" + std::to_string(cells[0]) + " x " + std::to_string(cells[1]) + " x " + std::to_string(cells[2]) +
-                        " cells, " + std::string(precisionNames.name(s.solver.precision)) + ")",
+                        " cells, " + std::string(precisionNames.name(s.solver.precision)) + here.words + ")",
                     memoryFix(length, cells, fluidFraction, 0, scalable, s, restart, available->bytes));
     return e;
 }

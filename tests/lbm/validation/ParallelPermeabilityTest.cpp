@@ -659,3 +659,16 @@ TEST_F(ParallelStop, AStoppedRunRestartsOnItsRanksToTheUninterruptedResult)
     EXPECT_NEAR(continued["permeability"].get<double>() / k, 1.0, 1e-12);
     for (int r = 0; r < 2; ++r) EXPECT_FALSE(fs::exists(checkpoint(r, 2))) << r;
 }
+
+TEST_F(ParallelCase, TheMemoryCheckJudgesTheRanksOnThisMachine)
+{
+    // Both ranks share this machine: their two halves of the lattice are judged against its memory
+    // together, and a refusal says so; nothing is written.
+    writeTextFile(dir_ / "system/lbmDict", "packing \"constant/packing.csv\"; resolution 16; conduction false;\n");
+    ::setenv("PACKFOAM_MEMORY_AVAILABLE", "1000000", 1);
+    const int rc = run(2);
+    ::unsetenv("PACKFOAM_MEMORY_AVAILABLE");
+    EXPECT_NE(rc, 0);
+    EXPECT_THAT(log_, HasSubstr("the share of the 2 of 2 ranks on this machine"));
+    EXPECT_FALSE(fs::exists(dir_ / "postProcessing/lbmPermeability/permeability.json"));
+}
