@@ -17,6 +17,7 @@
 #include <cstdarg>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <sstream>
@@ -179,6 +180,10 @@ struct ImageValues {
     ByteOrder byteOrder = ByteOrder::Little;
     std::string bytes;
     std::size_t offset = 0;
+    /// Where the values lie when they were not loaded (bytes empty): a data file of its own, of
+    /// `fileBytes` bytes, the values from `offset` on.
+    std::filesystem::path dataFile;
+    std::size_t fileBytes = 0;
 };
 
 constexpr ByteOrder nativeOrder = std::endian::native == std::endian::little ? ByteOrder::Little : ByteOrder::Big;
@@ -294,7 +299,8 @@ void checkSize(const std::filesystem::path& file, const ImageValues& im, const s
     (void)emptyGrid(file, im.cells, 1); // each dimension >= 1, at most 2^31 cells
     const double cells = double(im.cells[0]) * im.cells[1] * im.cells[2];
     const std::size_t bytes = voxelTypeBytes(im.type);
-    const std::size_t have = im.bytes.size() >= im.offset ? im.bytes.size() - im.offset : 0;
+    const std::size_t size = im.dataFile.empty() ? im.bytes.size() : im.fileBytes;
+    const std::size_t have = size >= im.offset ? size - im.offset : 0;
     if (static_cast<double>(have) != cells * static_cast<double>(bytes))
         throw InputError(file.string() + ": holds " + std::to_string(have) + " bytes of voxel data" +
                          (im.offset ? " after " + std::to_string(im.offset) + " header bytes" : std::string()) + ", but " +
@@ -424,7 +430,9 @@ bool metaBool(const std::string& where, const std::string& key, const std::strin
     throw InputError(where + ": " + key + " = " + value + " is not allowed; use True or False.");
 }
 
-ImageValues readMetaImageValues(const std::filesystem::path& file)
+/// The header of a MetaImage and its values; with `load` false the values of a separate data file
+/// are not read, only located (ImageValues::dataFile).
+ImageValues readMetaImageValues(const std::filesystem::path& file, bool load = true)
 {
     ImageValues im;
     std::string text = readTextFile(file);
@@ -533,11 +541,17 @@ ImageValues readMetaImageValues(const std::filesystem::path& file)
         if (!std::filesystem::exists(data))
             throw IoError(where("ElementDataFile") + ": ElementDataFile = " + dataFile + ": " + data.string() +
                           " does not exist; put the data file beside the header or fix ElementDataFile.");
-        im.bytes = readTextFile(data);
+        if (load) {
+            im.bytes = readTextFile(data);
+        } else {
+            im.dataFile = data;
+            im.fileBytes = static_cast<std::size_t>(std::filesystem::file_size(data));
+        }
     }
     const std::size_t needBytes = static_cast<std::size_t>(im.cells[0]) * static_cast<std::size_t>(im.cells[1]) *
                                   static_cast<std::size_t>(im.cells[2]) * voxelTypeBytes(im.type);
-    if (headerSize == -1) im.offset = im.bytes.size() >= needBytes ? im.bytes.size() - needBytes : 0;
+    const std::size_t size = im.dataFile.empty() ? im.bytes.size() : im.fileBytes;
+    if (headerSize == -1) im.offset = size >= needBytes ? size - needBytes : 0;
     else im.offset += static_cast<std::size_t>(headerSize);
     checkSize(dataFile == "LOCAL" ? file : file.parent_path() / dataFile, im, "the header's DimSize and ElementType", fix + ".");
     return im;
@@ -662,18 +676,53 @@ ImageValues readTiffValues(const std::filesystem::path& file)
 
 // --- Raw -----------------------------------------------------------------------------------------
 
-ImageValues readRawValues(const std::filesystem::path& file, const RawLayout& layout)
+ImageValues readRawValues(const std::filesystem::path& file, const RawLayout& layout, bool load = true)
 {
     ImageValues im;
     im.cells = layout.cells;
     im.type = layout.type;
     im.byteOrder = layout.byteOrder;
-    im.bytes = readTextFile(file);
+    if (load) {
+        im.bytes = readTextFile(file);
+    } else {
+        if (!std::filesystem::exists(file)) throw IoError(file.string() + ": cannot read the raw image: no such file.");
+        im.dataFile = file;
+        im.fileBytes = static_cast<std::size_t>(std::filesystem::file_size(file));
+    }
     im.offset = layout.headerBytes;
     checkSize(file, im, "dims (" + std::to_string(layout.cells[0]) + " " + std::to_string(layout.cells[1]) + " " +
                             std::to_string(layout.cells[2]) + ") and dataType",
               "fix dims, dataType or headerBytes in the dictionary, or the file.");
     return im;
+}
+
+} // namespace
+
+namespace {
+
+/// The voxel edge of an image: the dictionary's voxelSize, else the file's.
+double imageSpacing(const std::filesystem::path& file, const VoxelImageOptions& options, const ImageValues& im)
+{
+    if (!options.voxelSize && !im.spacing)
+        throw InputError(file.string() + ": the image says no voxel size; give voxelSize [m] in the dictionary.");
+    const double spacing = options.voxelSize ? *options.voxelSize : *im.spacing;
+    if (!options.voxelSize && spacing > 1e-3)
+        warning(file.string() + ": voxels of " + formatNumber(spacing) + " read as metres; if the header is in "
+                "millimetres (ITK's convention), set voxelSize to the edge in metres (" + formatNumber(spacing * 1e-3) + ").");
+    return spacing;
+}
+
+/// The header and, where the values lie in a file of their own (raw, a MetaImage's data file),
+/// only their place in it; otherwise the values too.
+ImageValues readHeader(const std::filesystem::path& file, const VoxelImageOptions& options)
+{
+    switch (voxelImageFormat(file)) {
+    case VoxelImageFormat::Vti: return readVtiValues(file, "solid");
+    case VoxelImageFormat::MetaImage: return readMetaImageValues(file, false);
+    case VoxelImageFormat::Tiff: return readTiffValues(file);
+    case VoxelImageFormat::Raw: return readRawValues(file, options.raw, false);
+    }
+    return {};
 }
 
 } // namespace
@@ -687,13 +736,66 @@ VoxelGrid readVoxelImage(const std::filesystem::path& file, const VoxelImageOpti
     case VoxelImageFormat::Tiff: im = readTiffValues(file); break;
     case VoxelImageFormat::Raw: im = readRawValues(file, options.raw); break;
     }
-    if (!options.voxelSize && !im.spacing)
-        throw InputError(file.string() + ": the image says no voxel size; give voxelSize [m] in the dictionary.");
-    const double spacing = options.voxelSize ? *options.voxelSize : *im.spacing;
-    if (!options.voxelSize && spacing > 1e-3)
-        warning(file.string() + ": voxels of " + formatNumber(spacing) + " read as metres; if the header is in "
-                "millimetres (ITK's convention), set voxelSize to the edge in metres (" + formatNumber(spacing * 1e-3) + ").");
-    return labelValues(file, im, spacing, options.labels);
+    return labelValues(file, im, imageSpacing(file, options, im), options.labels);
+}
+
+VoxelImageHeader readVoxelImageHeader(const std::filesystem::path& file, const VoxelImageOptions& options)
+{
+    const ImageValues im = readHeader(file, options);
+    return {im.cells, imageSpacing(file, options, im), !im.dataFile.empty()};
+}
+
+VoxelGrid readVoxelImageLayers(const std::filesystem::path& file, const VoxelImageOptions& options, int axis, int first,
+                               int count)
+{
+    ImageValues im = readHeader(file, options);
+    if (axis < 0 || axis > 2) throw InputError("readVoxelImageLayers: axis " + std::to_string(axis) + " is not 0, 1 or 2.");
+    const int layers = im.cells[static_cast<std::size_t>(axis)];
+    if (count < 1 || count > layers)
+        throw InputError("readVoxelImageLayers: " + std::to_string(count) + " layers of an image of " + std::to_string(layers) + ".");
+    const double spacing = imageSpacing(file, options, im);
+    const std::size_t b = voxelTypeBytes(im.type);
+    const auto nx = static_cast<std::size_t>(im.cells[0]), ny = static_cast<std::size_t>(im.cells[1]),
+               nz = static_cast<std::size_t>(im.cells[2]);
+    const auto layerOf = [&](int l) { return static_cast<std::size_t>(((first + l) % layers + layers) % layers); };
+    ImageValues part = im;
+    part.cells[static_cast<std::size_t>(axis)] = count;
+    part.offset = 0;
+    part.dataFile.clear();
+    std::string& out = part.bytes;
+    out.clear();
+    out.reserve(static_cast<std::size_t>(part.cells[0]) * static_cast<std::size_t>(part.cells[1]) *
+                static_cast<std::size_t>(part.cells[2]) * b);
+    // Rows of nx values, read from the data file at their place (or cut from the values loaded).
+    std::ifstream in;
+    if (!im.dataFile.empty()) {
+        in.open(im.dataFile, std::ios::binary);
+        if (!in) throw IoError(im.dataFile.string() + ": cannot read the image's data.");
+    }
+    std::string row(nx * b, '\0');
+    const auto readRow = [&](std::size_t j, std::size_t k) -> const std::string& {
+        const std::size_t at = im.offset + (k * ny + j) * nx * b;
+        if (im.dataFile.empty()) {
+            row.assign(im.bytes, at, nx * b);
+        } else {
+            in.seekg(static_cast<std::streamoff>(at));
+            in.read(row.data(), static_cast<std::streamsize>(row.size()));
+            if (!in) throw IoError(im.dataFile.string() + ": the image's data end before row " + std::to_string(k * ny + j) + ".");
+        }
+        return row;
+    };
+    for (std::size_t k = 0; k < static_cast<std::size_t>(part.cells[2]); ++k)
+        for (std::size_t j = 0; j < static_cast<std::size_t>(part.cells[1]); ++j) {
+            const std::size_t wk = axis == 2 ? layerOf(static_cast<int>(k)) : k, wj = axis == 1 ? layerOf(static_cast<int>(j)) : j;
+            const std::string& r = readRow(wj, wk);
+            if (axis != 0) {
+                out += r;
+                continue;
+            }
+            for (int i = 0; i < count; ++i) out.append(r, layerOf(i) * b, b);
+        }
+    (void)nz;
+    return labelValues(file, part, spacing, options.labels);
 }
 
 void writeMetaImage(const std::filesystem::path& mhd, const VoxelGrid& grid)

@@ -24,6 +24,7 @@
 
 #include <algorithm>
 #include <functional>
+#include <numeric>
 #include <stdexcept>
 #include <cmath>
 #include <string>
@@ -101,7 +102,7 @@ using LayerSource = std::function<VoxelGrid(int first, int count)>;
 /// cells of every layer are counted first (each rank an equal share of the layers), the slabs
 /// are balanced on them, and the rank then takes its own layers and its halo. Collective.
 VoxelGrid windowOf(const std::array<int, 3>& cells, int axis, bool periodic, const LayerSource& layersOf,
-                   std::optional<LatticeWindow>& window)
+                   std::optional<LatticeWindow>& window, double* porosity = nullptr)
 {
     const auto a = static_cast<std::size_t>(axis);
     const int layers = cells[a], ranks = comm::size(), rank = comm::rank();
@@ -116,6 +117,9 @@ VoxelGrid windowOf(const std::array<int, 3>& cells, int axis, bool periodic, con
                         fluid[static_cast<std::size_t>(share(rank) + std::array<int, 3>{i, j, k}[a])] += 1;
     }
     comm::sum(fluid.data(), fluid.size());
+    if (porosity)
+        *porosity = std::accumulate(fluid.begin(), fluid.end(), 0.0) /
+                    (static_cast<double>(cells[0]) * static_cast<double>(cells[1]) * static_cast<double>(cells[2]));
     window = sliceWindow(balancedSlabs(fluid, axis, ranks, rank), cells, periodic);
     return layersOf(window->firstLayer, window->layerCount());
 }
@@ -345,7 +349,26 @@ Solid readSolid(const CaseOptions& options, const Dictionary& dict, const LbmSet
     const std::string drive = ", drive " + word(driveNames.name(settings.solver.drive));
     Solid solid;
     VoxelGrid& grid = solid.grid;
-    if (settings.image) {
+    const auto byLayers = [&](const std::filesystem::path& file) {
+        const VoxelImageFormat f = voxelImageFormat(file);
+        return comm::distributed() && (f == VoxelImageFormat::Raw || f == VoxelImageFormat::MetaImage) &&
+               readVoxelImageHeader(file, settings.imageOptions).readsByLayers;
+    };
+    if (settings.image && byLayers(inCase(*settings.image))) {
+        // Each rank reads the rows of its window's layers alone (and, first, of an equal share of
+        // the layers, to count their fluid for the slabs).
+        const std::filesystem::path file = inCase(*settings.image);
+        const VoxelImageHeader header = readVoxelImageHeader(file, settings.imageOptions);
+        const int axis = decompositionAxis(header.cells, flow);
+        double porosity = 0;
+        grid = windowOf(header.cells, axis, periodicSides,
+                        [&](int first, int count) { return readVoxelImageLayers(file, settings.imageOptions, axis, first, count); },
+                        solid.window, &porosity);
+        solid.memory = checkBoxMemory({}, header.cells, porosity, false, settings, dict, restart);
+        info("lbmPermeability: image " + file.string() + ", " + std::to_string(header.cells[0]) + " x " +
+             std::to_string(header.cells[1]) + " x " + std::to_string(header.cells[2]) + " voxels of " +
+             formatNumber(header.spacing, 4) + " m, each rank reading its layers, " + collision);
+    } else if (settings.image) {
         const std::filesystem::path file = inCase(*settings.image);
         grid = readVoxelImage(file, settings.imageOptions);
         solid.memory = checkBoxMemory({}, grid.cells, grid.porosity(), false, settings, dict, restart);

@@ -457,3 +457,52 @@ TEST(VoxelImage, DictionaryKeys)
     EXPECT_NE(error("solidAbove 3; solidValues (1);", "a.mhd").find("keep the threshold"), std::string::npos);
     EXPECT_NE(error("solidAbove 3; solidBelow 1;", "a.mhd").find("keep one threshold"), std::string::npos);
 }
+
+TEST(VoxelImage, LayersAreTheWholeImagesLayersInEveryFormat)
+{
+    // A parallel rank's part: layers along each axis, wrapped below 0 and past the last, are the
+    // whole image's, whether only their rows are read (raw with a header, MetaImage with its data
+    // file) or the whole image is (TIFF, VTK, a MetaImage with LOCAL data).
+    VoxelGrid g = voxelise(cube(1e-3, {{{3e-4, 5e-4, 6e-4}, 2.5e-4}, {{8e-4, 2e-4, 1e-4}, 1.5e-4}}), 10);
+    g.cells = {10, 10, 10};
+    const fs::path dir = test::scratchFile("voxelimage", "layers");
+    fs::create_directories(dir);
+    writeMetaImage(dir / "v.mhd", g);
+    writeTiffStack(dir / "v.tif", g);
+    writeVti(dir / "v.vti", g.cells, {g.spacing, g.spacing, g.spacing}, {0, 0, 0}, {VtkArray{"solid", 1, g.solid}});
+    writeTextFile(dir / "u.raw", "hdr" + bytesOf(labelled<std::uint16_t>(g, 7, 2), ByteOrder::Big));
+    writeTextFile(dir / "local.mhd", "NDims = 3\nDimSize = 10 10 10\nElementType = MET_UCHAR\nElementSpacing = 1e-4 1e-4 1e-4\n"
+                                     "ElementDataFile = LOCAL\n" + std::string(g.solid.begin(), g.solid.end()));
+    VoxelImageOptions raw = withLabels({7}, {2});
+    raw.raw = {g.cells, VoxelType::UInt16, ByteOrder::Big, 3};
+    raw.voxelSize = g.spacing;
+    VoxelImageOptions tif;
+    tif.voxelSize = g.spacing;
+    const std::vector<std::pair<fs::path, VoxelImageOptions>> images{
+        {dir / "v.mhd", {}}, {dir / "u.raw", raw}, {dir / "v.tif", tif}, {dir / "v.vti", {}}, {dir / "local.mhd", {}}};
+    EXPECT_TRUE(readVoxelImageHeader(dir / "v.mhd", {}).readsByLayers);
+    EXPECT_TRUE(readVoxelImageHeader(dir / "u.raw", raw).readsByLayers);
+    EXPECT_FALSE(readVoxelImageHeader(dir / "local.mhd", {}).readsByLayers);
+    EXPECT_EQ(readVoxelImageHeader(dir / "u.raw", raw).cells, g.cells);
+    for (const auto& [file, options] : images)
+        for (int axis = 0; axis < 3; ++axis)
+            for (const auto& [first, count] : std::vector<std::pair<int, int>>{{-1, 4}, {3, 5}, {8, 3}, {0, 10}}) {
+                SCOPED_TRACE(file.filename().string() + " axis " + std::to_string(axis) + " from " + std::to_string(first));
+                const VoxelGrid part = readVoxelImageLayers(file, options, axis, first, count);
+                std::array<int, 3> cells = g.cells;
+                cells[axis] = count;
+                ASSERT_EQ(part.cells, cells);
+                EXPECT_DOUBLE_EQ(part.spacing, g.spacing);
+                std::size_t differ = 0;
+                for (int k = 0; k < cells[2]; ++k)
+                    for (int j = 0; j < cells[1]; ++j)
+                        for (int i = 0; i < cells[0]; ++i) {
+                            std::array<int, 3> p{i, j, k};
+                            p[axis] = ((first + p[axis]) % 10 + 10) % 10;
+                            differ += part.solid[part.index(i, j, k)] != g.solid[g.index(p[0], p[1], p[2])];
+                        }
+                EXPECT_EQ(differ, 0u);
+            }
+    EXPECT_THROW(readVoxelImageLayers(dir / "v.mhd", {}, 2, 0, 11), InputError);
+    fs::remove_all(dir);
+}

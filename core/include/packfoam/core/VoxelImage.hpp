@@ -86,6 +86,22 @@ VoxelImageOptions readVoxelImageOptions(const Dictionary& dict, const std::files
 /// fix) for a wrong size, an unsupported type or layout, or a value that is neither label.
 VoxelGrid readVoxelImage(const std::filesystem::path& file, const VoxelImageOptions& options);
 
+/// What an image's header says: its cells, its voxel edge [m] (voxelSize first), and whether its
+/// values lie in a file of their own (raw, a MetaImage's data file) that readVoxelImageLayers reads
+/// a part of; otherwise (VTK, TIFF, a MetaImage with LOCAL data) the values were read to find out.
+struct VoxelImageHeader {
+    std::array<int, 3> cells{0, 0, 0};
+    double spacing = 0;
+    bool readsByLayers = false;
+};
+VoxelImageHeader readVoxelImageHeader(const std::filesystem::path& file, const VoxelImageOptions& options);
+/// Layers along `axis` of the image readVoxelImage gives: out layer l is its layer (first + l)
+/// modulo its layers, `count` of them, each voxel labelled as readVoxelImage labels it. Where the
+/// values lie in a file of their own only the rows of those layers are read (along x every row,
+/// each cut); otherwise the whole image is read. A parallel rank's part of an image.
+VoxelGrid readVoxelImageLayers(const std::filesystem::path& file, const VoxelImageOptions& options, int axis, int first,
+                               int count);
+
 /// Writes `grid` as MetaImage: the header `mhd` and its data beside it (same name, .raw;
 /// MET_UCHAR, 1 solid, 0 fluid, ElementSpacing in metres). Each file is replaced atomically.
 void writeMetaImage(const std::filesystem::path& mhd, const VoxelGrid& grid);
