@@ -86,11 +86,7 @@ public:
             a[k] = coordinate(lo[k], k);
             b[k] = coordinate(hi[k], k);
         }
-        for (int z = a[2]; z <= b[2]; ++z)
-            for (int y = a[1]; y <= b[1]; ++y)
-                for (int x = a[0]; x <= b[0]; ++x)
-                    for (std::int32_t i = head_[cell(x, y, z)]; i >= 0; i = node_[i].next)
-                        visit(node_[i].sphere);
+        visitBlock(a, b, visit);
     }
     /// Cell layers of axis k, from the one holding `from` down to 0, until `stop(top)` says
     /// that no sphere of a layer whose centres lie below `top` can matter.
@@ -113,15 +109,51 @@ public:
             if (stop((layer + 1) * width_[k] + rMax_))
                 return;
             a[k] = b[k] = layer;
-            for (int z = a[2]; z <= b[2]; ++z)
-                for (int y = a[1]; y <= b[1]; ++y)
-                    for (int x = a[0]; x <= b[0]; ++x)
-                        for (std::int32_t i = head_[cell(x, y, z)]; i >= 0; i = node_[i].next)
-                            visit(node_[i].sphere);
+            visitBlock(a, b, visit);
         }
     }
 
 private:
+    /// The spheres of the cells [a, b] (per axis). The heads of the occupied cells are read
+    /// first, without a branch on each, then the cells' lists breadth first (the first sphere
+    /// of every cell, then the second...): the loads of one round do not wait on one another,
+    /// and no mispredicted branch ends each short list. Cell by cell, list after list, took
+    /// 12 % more CPU time at 10^5 spheres (docs/benchmarks.md). Callers take maxima over the
+    /// spheres visited, which no order changes.
+    template <class Visit>
+    void visitBlock(const std::array<int, 3>& a, const std::array<int, 3>& b, Visit& visit) const
+    {
+        std::array<std::int32_t, 64> heads;
+        int n = 0;
+        for (int z = a[2]; z <= b[2]; ++z)
+            for (int y = a[1]; y <= b[1]; ++y) {
+                const std::int32_t* row = &head_[cell(0, y, z)];
+                for (int x = a[0]; x <= b[0]; ++x) {
+                    if (n == static_cast<int>(heads.size())) {
+                        visitLists(heads.data(), n, visit);
+                        n = 0;
+                    }
+                    heads[n] = row[x];
+                    n += row[x] >= 0;
+                }
+            }
+        visitLists(heads.data(), n, visit);
+    }
+    /// The spheres of the n lists starting at `heads` (overwritten), breadth first.
+    template <class Visit> void visitLists(std::int32_t* heads, int n, Visit& visit) const
+    {
+        while (n > 0) {
+            int m = 0;
+            for (int j = 0; j < n; ++j) {
+                const Node& node = node_[static_cast<std::size_t>(heads[j])];
+                visit(node.sphere);
+                heads[m] = node.next;
+                m += node.next >= 0;
+            }
+            n = m;
+        }
+    }
+
     /// Column along axis k through cell u of axis k+1 and cell v of axis k+2.
     std::size_t column(int k, int u, int v) const
     {
