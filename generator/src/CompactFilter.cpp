@@ -118,8 +118,9 @@ private:
     /// first, without a branch on each, then the cells' lists breadth first (the first sphere
     /// of every cell, then the second...): the loads of one round do not wait on one another,
     /// and no mispredicted branch ends each short list. Cell by cell, list after list, took
-    /// 12 % more CPU time at 10^5 spheres (docs/benchmarks.md). Callers take maxima over the
-    /// spheres visited, which no order changes.
+    /// 12 % more CPU time at 10^4 and 10^5 spheres, about the same at 10^6; a cell's spheres
+    /// stored in the cell itself were slower (docs/benchmarks.md). Callers take maxima over
+    /// the spheres visited, which no order changes.
     template <class Visit>
     void visitBlock(const std::array<int, 3>& a, const std::array<int, 3>& b, Visit& visit) const
     {
