@@ -7,6 +7,7 @@
 #include "Communicator.hpp"
 
 #include "packfoam/core/Error.hpp"
+#include "packfoam/core/WindingUnionFind.hpp"
 #include "packfoam/lbm/D3Q19.hpp"
 
 #include <algorithm>
@@ -220,53 +221,6 @@ std::string failureNote(std::size_t count, std::size_t largest, std::size_t inle
            " fluid cells reached from the inlet plane are closed off)";
 }
 
-/// Union-find over the clusters of every rank, each with its displacement in periods from its
-/// root (Newman & Ziff 2001 across slab faces): a join of two clusters of one root at another
-/// displacement closes a loop around the flow axis.
-class ClusterForest {
-public:
-    explicit ClusterForest(std::size_t n) : parent_(n), offset_(n, 0)
-    {
-        std::iota(parent_.begin(), parent_.end(), std::size_t{0});
-    }
-    /// The root of `c` and c's displacement from it.
-    std::pair<std::size_t, std::int64_t> find(std::size_t c)
-    {
-        std::int64_t d = 0;
-        std::size_t r = c;
-        while (parent_[r] != r) {
-            d += offset_[r];
-            r = parent_[r];
-        }
-        // Path compression, keeping each node's displacement to the root.
-        std::int64_t left = d;
-        while (parent_[c] != r) {
-            const std::size_t next = parent_[c];
-            const std::int64_t step = offset_[c];
-            parent_[c] = r;
-            offset_[c] = left;
-            left -= step;
-            c = next;
-        }
-        return {r, d};
-    }
-    /// Joins a and b where b's frame is `d` periods from a's (disp_b = disp_a + d); true when
-    /// they already shared a root at another displacement.
-    bool join(std::size_t a, std::size_t b, std::int64_t d)
-    {
-        const auto [ra, da] = find(a);
-        const auto [rb, db] = find(b);
-        if (ra == rb) return da + d != db;
-        parent_[rb] = ra;
-        offset_[rb] = da + d - db;
-        return false;
-    }
-
-private:
-    std::vector<std::size_t> parent_;
-    std::vector<std::int64_t> offset_;
-};
-
 } // namespace
 
 std::string percolationFailure(const PoreClusters& clusters, const LatticeGeometry& g)
@@ -391,12 +345,12 @@ PoreSpaceSummary keepPercolatingPores(LatticeGeometry& g, int axis)
         for (std::size_t j = 0; j < n; ++j, at += 3) raw.push_back({static_cast<std::int64_t>(r), all[at], above, all[at + 1], all[at + 2]});
     }
     const bool wrap = local.throughWrap;
-    ClusterForest forest(clusters.size());
+    WindingUnionFind forest(clusters.size()); // with their periods: Newman & Ziff across slab faces
     std::vector<std::uint8_t> loop(clusters.size(), 0);
     for (const auto& j : raw) {
         const std::size_t a = base[static_cast<std::size_t>(j[0])] + static_cast<std::size_t>(j[1]);
         const std::size_t b = base[static_cast<std::size_t>(j[2])] + static_cast<std::size_t>(j[3]);
-        if (forest.join(a, b, j[4]) && wrap) loop[a] = 1;
+        if (forest.unite(a, b, j[4]) && wrap) loop[a] = 1;
     }
     std::vector<int> rootFlags(clusters.size(), 0);
     std::vector<std::size_t> rootCells(clusters.size(), 0);
@@ -448,7 +402,7 @@ int SlabDecomposition::owner(int layer) const
 SlabDecomposition balancedSlabs(const std::vector<double>& fluidPerLayer, int axis, int ranks, int rank)
 {
     const int layers = static_cast<int>(fluidPerLayer.size());
-    constexpr int thinnest = 2;
+    constexpr int thinnest = thinnestSlab;
     if (ranks * thinnest > layers)
         throw InputError(std::to_string(ranks) + " ranks for a lattice of " + std::to_string(layers) + " layers along " +
                          std::string(1, static_cast<char>('x' + axis)) + ": each rank needs at least " +

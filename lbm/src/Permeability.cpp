@@ -100,12 +100,19 @@ using LayerSource = std::function<VoxelGrid(int first, int count)>;
 
 /// This rank's window of a solid of `cells` whose layers along `axis` `layersOf` gives: the fluid
 /// cells of every layer are counted first (each rank an equal share of the layers), the slabs
-/// are balanced on them, and the rank then takes its own layers and its halo. Collective.
+/// are balanced on them, and the rank then takes its own layers and its halo. Collective; too
+/// few layers for the ranks are refused at `dict`'s `key` (the resolution, or the image).
 VoxelGrid windowOf(const std::array<int, 3>& cells, int axis, bool periodic, const LayerSource& layersOf,
-                   std::optional<LatticeWindow>& window, double* porosity = nullptr)
+                   std::optional<LatticeWindow>& window, const Dictionary& dict, std::string_view key,
+                   double* porosity = nullptr)
 {
     const auto a = static_cast<std::size_t>(axis);
     const int layers = cells[a], ranks = comm::size(), rank = comm::rank();
+    if (ranks * thinnestSlab > layers)
+        dict.fail(key, "gives " + std::to_string(layers) + " layers along " + std::string(axisNames.name(axis)) +
+                           ", too few for " + std::to_string(ranks) + " ranks of at least " + std::to_string(thinnestSlab) +
+                           " layers each; run on at most " + std::to_string(layers / thinnestSlab) + " ranks" +
+                           (key == "resolution" ? ", or raise the resolution." : "."));
     const auto share = [&](int r) { return static_cast<int>(static_cast<long long>(layers) * r / ranks); };
     std::vector<double> fluid(static_cast<std::size_t>(layers), 0.0);
     if (share(rank + 1) > share(rank)) {
@@ -349,21 +356,26 @@ Solid readSolid(const CaseOptions& options, const Dictionary& dict, const LbmSet
     const std::string drive = ", drive " + word(driveNames.name(settings.solver.drive));
     Solid solid;
     VoxelGrid& grid = solid.grid;
-    const auto byLayers = [&](const std::filesystem::path& file) {
+    // A raw image or a MetaImage with a data file of its own is read by layers on N ranks.
+    std::optional<VoxelImageHeader> layered;
+    if (settings.image && comm::distributed()) {
+        const std::filesystem::path file = inCase(*settings.image);
         const VoxelImageFormat f = voxelImageFormat(file);
-        return comm::distributed() && (f == VoxelImageFormat::Raw || f == VoxelImageFormat::MetaImage) &&
-               readVoxelImageHeader(file, settings.imageOptions).readsByLayers;
-    };
-    if (settings.image && byLayers(inCase(*settings.image))) {
+        if (f == VoxelImageFormat::Raw || f == VoxelImageFormat::MetaImage) {
+            const VoxelImageHeader header = readVoxelImageHeader(file, settings.imageOptions);
+            if (header.readsByLayers) layered = header;
+        }
+    }
+    if (layered) {
         // Each rank reads the rows of its window's layers alone (and, first, of an equal share of
         // the layers, to count their fluid for the slabs).
         const std::filesystem::path file = inCase(*settings.image);
-        const VoxelImageHeader header = readVoxelImageHeader(file, settings.imageOptions);
+        const VoxelImageHeader& header = *layered;
         const int axis = decompositionAxis(header.cells, flow);
         double porosity = 0;
         grid = windowOf(header.cells, axis, periodicSides,
                         [&](int first, int count) { return readVoxelImageLayers(file, settings.imageOptions, axis, first, count); },
-                        solid.window, &porosity);
+                        solid.window, dict, "image", &porosity);
         solid.memory = checkBoxMemory({}, header.cells, porosity, false, settings, dict, restart);
         info("lbmPermeability: image " + file.string() + ", " + std::to_string(header.cells[0]) + " x " +
              std::to_string(header.cells[1]) + " x " + std::to_string(header.cells[2]) + " voxels of " +
@@ -375,12 +387,6 @@ Solid readSolid(const CaseOptions& options, const Dictionary& dict, const LbmSet
         info("lbmPermeability: image " + file.string() + ", " + std::to_string(grid.cells[0]) + " x " +
              std::to_string(grid.cells[1]) + " x " + std::to_string(grid.cells[2]) + " voxels of " +
              formatNumber(grid.spacing, 4) + " m, " + collision);
-        if (comm::distributed()) {
-            const VoxelGrid whole = std::move(grid);
-            grid = windowOf(whole.cells, decompositionAxis(whole.cells, flow), periodicSides,
-                            [&](int first, int count) { return cropLayers(whole, decompositionAxis(whole.cells, flow), first, count); },
-                            solid.window);
-        }
     } else if (settings.surface) {
         const std::filesystem::path file = inCase(*settings.surface);
         if (!voxeliseSurface)
@@ -393,12 +399,6 @@ Solid readSolid(const CaseOptions& options, const Dictionary& dict, const LbmSet
         info("lbmPermeability: surface " + file.string() + ", " + std::to_string(grid.cells[0]) + " x " +
              std::to_string(grid.cells[1]) + " x " + std::to_string(grid.cells[2]) + " voxels of " +
              formatNumber(grid.spacing, 4) + " m, porosity " + formatNumber(grid.porosity(), 4) + ", " + collision + drive);
-        if (comm::distributed()) {
-            const VoxelGrid whole = std::move(grid);
-            grid = windowOf(whole.cells, decompositionAxis(whole.cells, flow), periodicSides,
-                            [&](int first, int count) { return cropLayers(whole, decompositionAxis(whole.cells, flow), first, count); },
-                            solid.window);
-        }
     } else {
         solid.packing = readPackingCsv(inCase(settings.packing));
         solid.memory = checkPackingMemory(*solid.packing, settings, dict, restart);
@@ -407,13 +407,21 @@ Solid readSolid(const CaseOptions& options, const Dictionary& dict, const LbmSet
             const int axis = decompositionAxis(cells, flow);
             grid = windowOf(cells, axis, periodicSides,
                             [&](int first, int count) { return voxeliseLayers(*solid.packing, settings.resolution, axis, first, count); },
-                            solid.window);
+                            solid.window, dict, "resolution");
         } else {
             grid = voxelise(*solid.packing, settings.resolution);
         }
         info("lbmPermeability: " + std::to_string(solid.packing->spheres.size()) + " spheres, resolution " +
              std::to_string(settings.resolution) + ", " + collision + drive + ", boundary " +
              word(boundaryNames.name(settings.interpolation)));
+    }
+    if (comm::distributed() && !solid.window) {
+        // Read or voxelised whole (a TIFF or VTK image, an STL surface): cut, and the whole released.
+        const VoxelGrid whole = std::move(grid);
+        const int axis = decompositionAxis(whole.cells, flow);
+        grid = windowOf(whole.cells, axis, periodicSides,
+                        [&](int first, int count) { return cropLayers(whole, axis, first, count); }, solid.window, dict,
+                        settings.image ? "image" : "resolution");
     }
     return solid;
 }

@@ -6,6 +6,7 @@
 #include "packfoam/core/EnumNames.hpp"
 #include "packfoam/core/Error.hpp"
 #include "packfoam/core/Log.hpp"
+#include "packfoam/core/WindingUnionFind.hpp"
 
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCore>
@@ -22,47 +23,6 @@
 namespace packfoam::pores {
 
 namespace {
-
-/// Union-find whose nodes carry an integer offset to their root (how many box lengths along the
-/// flow axis a node's copy lies above its root's), so that closing a loop that winds around a
-/// periodic box is detected: Hoshen-Kopelman style percolation on the periodic network.
-class WindingUnionFind {
-public:
-    explicit WindingUnionFind(std::size_t n) : parent_(n), offset_(n, 0) { std::iota(parent_.begin(), parent_.end(), 0); }
-    /// Root of i and the offset of i relative to it.
-    std::pair<std::size_t, long> find(std::size_t i)
-    {
-        long off = 0;
-        std::size_t r = i;
-        while (parent_[r] != r) { off += offset_[r]; r = parent_[r]; }
-        // Path compression: point every node on the way straight at the root.
-        long rest = off;
-        while (parent_[i] != r) {
-            const std::size_t next = parent_[i];
-            const long own = offset_[i];
-            parent_[i] = r;
-            offset_[i] = rest;
-            rest -= own;
-            i = next;
-        }
-        return {r, off};
-    }
-    /// Joins a and b where b's copy lies `shift` box lengths above a's; returns true when a and b
-    /// were already joined with a different offset (a loop winding around the box).
-    bool unite(std::size_t a, std::size_t b, long shift)
-    {
-        const auto [ra, oa] = find(a);
-        const auto [rb, ob] = find(b);
-        if (ra == rb) return oa + shift != ob;
-        parent_[rb] = ra;
-        offset_[rb] = oa + shift - ob;
-        return false;
-    }
-
-private:
-    std::vector<std::size_t> parent_;
-    std::vector<long> offset_;
-};
 
 std::size_t at(int i) { return static_cast<std::size_t>(i); }
 

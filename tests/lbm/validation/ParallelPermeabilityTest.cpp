@@ -457,9 +457,7 @@ TEST_F(ParallelCase, PiecesNoRankCanWriteStopEveryRankWithOneError)
                                            "tolerance 1e-3; checkInterval 20; conduction false; writeFields true;\n");
     writeTextFile(dir_ / "postProcessing/lbmPermeability/fields", "not a folder");
     EXPECT_NE(run(2), 0);
-    std::size_t errors = 0;
-    for (std::size_t at = log_.find("Error: "); at != std::string::npos; at = log_.find("Error: ", at + 1)) ++errors;
-    EXPECT_EQ(errors, 1u) << log_;
+    EXPECT_EQ(count(log_, "Error: "), 1u) << log_;
     EXPECT_THAT(log_, HasSubstr("fields/fields_0.vti (rank 0), fields/fields_1.vti (rank 1)"));
     EXPECT_FALSE(fs::exists(dir_ / "postProcessing/lbmPermeability/permeability.json"));
 }
@@ -491,9 +489,7 @@ TEST_F(ParallelCase, AnUnstableRunStopsEveryRankWithOneError)
     writeTextFile(dir_ / "system/lbmDict", "packing \"constant/packing.csv\"; resolution 12; drive bodyForce; sides periodic;\n"
                                            "latticeForce 0.01; checkInterval 20; conduction false;\n");
     EXPECT_NE(run(3), 0);
-    std::size_t errors = 0;
-    for (std::size_t at = log_.find("Error: "); at != std::string::npos; at = log_.find("Error: ", at + 1)) ++errors;
-    EXPECT_EQ(errors, 1u) << log_;
+    EXPECT_EQ(count(log_, "Error: "), 1u) << log_;
     EXPECT_THAT(log_, HasSubstr("the flow left the Stokes regime"));
     EXPECT_FALSE(fs::exists(dir_ / "postProcessing/lbmPermeability/permeability.json"));
 }
@@ -671,4 +667,14 @@ TEST_F(ParallelCase, TheMemoryCheckJudgesTheRanksOnThisMachine)
     EXPECT_NE(rc, 0);
     EXPECT_THAT(log_, HasSubstr("the share of the 2 of 2 ranks on this machine"));
     EXPECT_FALSE(fs::exists(dir_ / "postProcessing/lbmPermeability/permeability.json"));
+}
+
+TEST_F(ParallelCase, TooFewLayersForTheRanksAreRefusedAtTheResolution)
+{
+    // Each rank needs two layers of the axis it is cut along: 6 layers hold 3 ranks, not 4.
+    writeTextFile(dir_ / "system/lbmDict", "packing \"constant/packing.csv\"; resolution 6; flowDirection x; conduction false;\n");
+    EXPECT_NE(run(4), 0);
+    EXPECT_EQ(count(log_, "Error: "), 1u) << log_;
+    EXPECT_THAT(log_, HasSubstr("lbmDict:1: resolution gives 6 layers along z, too few for 4 ranks"));
+    EXPECT_THAT(log_, HasSubstr("run on at most 3 ranks, or raise the resolution"));
 }

@@ -167,6 +167,9 @@ struct SlabDecomposition {
     int owner(int layer) const;
 };
 
+/// The thinnest slab a rank may hold, in layers: its two halo layers are then different layers.
+inline constexpr int thinnestSlab = 2;
+
 /// Slabs along `axis` balanced by the fluid cells each holds, from the fluid cells of each
 /// layer along it, for `ranks` ranks; each slab is at least two layers thick (so that a window's
 /// two halo layers are different layers); InputError when the axis has fewer than 2 x ranks layers.
