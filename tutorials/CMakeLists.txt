@@ -10,3 +10,13 @@ foreach(allrun ${tutorial_allruns})
   set_tests_properties(tutorial/${name} PROPERTIES LABELS tutorial
     ENVIRONMENT "PACKFOAM_BIN=${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" TIMEOUT 900)
 endforeach()
+
+# An Allrun's own flags: gridConvergence -fine adds the next resolution (64^3 in short mode) and
+# the report extrapolates from the three finest; and the arguments parseRunArgs accepts.
+set(copy ${CMAKE_BINARY_DIR}/tutorials/fine)
+add_test(NAME tutorial/paper/gridConvergence/fine
+  COMMAND bash -c "rm -rf '${copy}' && mkdir -p '${copy}/paper/gridConvergence' && cp '${CMAKE_CURRENT_SOURCE_DIR}/RunFunctions' '${copy}/' && cp -r '${CMAKE_CURRENT_SOURCE_DIR}/paper/gridConvergence/.' '${copy}/paper/gridConvergence/' && cd '${copy}/paper/gridConvergence' && ./Allrun -test -fine && grep -q '^| case-64 | lbm' postProcessing/permeabilityReport/report.md && grep -q '| lbm BGK | 64, 32, 24 |' postProcessing/permeabilityReport/report.md")
+set_tests_properties(tutorial/paper/gridConvergence/fine PROPERTIES LABELS tutorial
+  ENVIRONMENT "PACKFOAM_BIN=${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" TIMEOUT 900)
+add_test(NAME tutorial/RunFunctions COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/testRunFunctions.sh)
+set_tests_properties(tutorial/RunFunctions PROPERTIES LABELS tutorial)

@@ -151,6 +151,18 @@ TEST(PermeabilityReport, PatternsMatchFoldersSortedAndNothingWhenAbsent)
     EXPECT_EQ(expandPattern(t.path(), "lbm-24/postProcessing/lbmPermeability/permeability.json").size(), 1u);
 }
 
+TEST(PermeabilityReport, PatternMatchesComeInNaturalOrder)
+{
+    // Resolutions of different digit counts: 64 before 128 and 512 (a plain sort puts 64 last).
+    TempDir t;
+    for (int n : {512, 64, 128, 256}) writeLbmRun(t.path() / ("case-" + std::to_string(n)), n, 1e-9, true, 1);
+    writeLbmRun(t.path() / "case-064b", 64, 1e-9, true, 1);
+    const auto files = expandPattern(t.path(), "case-*/postProcessing/lbmPermeability/permeability.json");
+    std::vector<std::string> names;
+    for (const auto& f : files) names.push_back(f.parent_path().parent_path().parent_path().filename().string());
+    EXPECT_EQ(names, (std::vector<std::string>{"case-64", "case-064b", "case-128", "case-256", "case-512"}));
+}
+
 TEST(PermeabilityReport, RichardsonRecoversAManufacturedLimitAndOrder)
 {
     // k(h) = k0 (1 + C h^p) with h = 1/n: the extrapolation gives k0 and the order p.

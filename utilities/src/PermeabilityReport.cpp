@@ -149,6 +149,39 @@ std::vector<SeriesFinest> solverAgreement(const std::vector<ReportRow>& rows)
     return out;
 }
 
+namespace {
+
+/// Names in the order a reader counts them: runs of digits compare as numbers, so that case-64
+/// comes before case-128 (as `ls -v` lists them); otherwise character by character.
+bool naturalLess(const std::string& a, const std::string& b)
+{
+    std::size_t i = 0, j = 0;
+    const auto digit = [](char c) { return c >= '0' && c <= '9'; };
+    while (i < a.size() && j < b.size()) {
+        if (digit(a[i]) && digit(b[j])) {
+            std::size_t ei = i, ej = j;
+            while (ei < a.size() && digit(a[ei])) ++ei;
+            while (ej < b.size() && digit(b[ej])) ++ej;
+            std::size_t si = i, sj = j; // leading zeros do not change the number
+            while (si + 1 < ei && a[si] == '0') ++si;
+            while (sj + 1 < ej && b[sj] == '0') ++sj;
+            if (ei - si != ej - sj) return ei - si < ej - sj;
+            const int c = a.compare(si, ei - si, b, sj, ej - sj);
+            if (c != 0) return c < 0;
+            if (ei - i != ej - j) return ei - i < ej - j; // "07" after "7"
+            i = ei;
+            j = ej;
+        } else {
+            if (a[i] != b[j]) return a[i] < b[j];
+            ++i;
+            ++j;
+        }
+    }
+    return a.size() - i < b.size() - j;
+}
+
+} // namespace
+
 std::vector<fs::path> expandPattern(const fs::path& caseDir, const std::string& pattern)
 {
     const fs::path rel(pattern);
@@ -166,7 +199,9 @@ std::vector<fs::path> expandPattern(const fs::path& caseDir, const std::string& 
             std::vector<fs::path> found;
             for (const auto& e : fs::directory_iterator(base, ec))
                 if (matchComponent(p, e.path().filename().string())) found.push_back(e.path());
-            std::sort(found.begin(), found.end());
+            std::sort(found.begin(), found.end(), [](const fs::path& x, const fs::path& y) {
+                return naturalLess(x.filename().string(), y.filename().string());
+            });
             next.insert(next.end(), found.begin(), found.end());
         }
         current = std::move(next);

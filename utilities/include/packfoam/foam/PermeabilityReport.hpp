@@ -135,7 +135,8 @@ double simpleCubicPermeability(double radius, double solidFraction);
 /// `kozenyCarman` uses its porosity and Sauter mean diameter. Throws InputError otherwise.
 ReferenceValue referenceFromPacking(const std::string& type, const Packing& packing);
 
-/// Expands `pattern` (relative to caseDir; `*` and `?` inside components) to the files it names.
+/// Expands `pattern` (relative to caseDir; `*` and `?` inside components) to the files it names,
+/// the matches of each component in natural order (case-64 before case-128).
 std::vector<std::filesystem::path> expandPattern(const std::filesystem::path& caseDir, const std::string& pattern);
 
 /// The row of one permeability.json (already read); name is the case label. A `tensor` that is not
