@@ -2,7 +2,8 @@
 // LbmBench (LbmPack.hpp: the 128^3 periodic random pack), halfway and CLI walls, next to a STREAM
 // triad (McCalpin 1995) measured before each round. The two take turns for `rounds` rounds, so
 // that the host's drifting bandwidth (bench/README.md) touches both alike; each run's MLUPS is
-// permeability.json's (the stepping alone), its CPU seconds those of the whole program.
+// permeability.json's (the stepping alone), its CPU seconds those of the whole program, and the
+// 2-rank run's share of the stepping time spent in the halo exchange (its busier rank).
 // Prints a markdown table for docs/benchmarks.md. Usage: LbmParallelBench [cells] [steps] [rounds]
 #include "LbmPack.hpp"
 
@@ -52,6 +53,7 @@ double childCpuSeconds()
 struct Run {
     double mlups = 0;
     double cpu = 0;
+    double exchangeShare = 0; ///< largest over the ranks: exchangeSeconds / stepSeconds
 };
 
 Run runCase(const fs::path& dir, const std::string& command)
@@ -62,7 +64,10 @@ Run runCase(const fs::path& dir, const std::string& command)
         std::exit(1);
     }
     const Json j = readJson(dir / "postProcessing/lbmPermeability/permeability.json");
-    return {j["mlups"].get<double>(), childCpuSeconds() - before};
+    double share = 0;
+    for (const Json& r : j["memoryPerRank"])
+        share = std::max(share, r["exchangeSeconds"].get<double>() / r["stepSeconds"].get<double>());
+    return {j["mlups"].get<double>(), childCpuSeconds() - before, share};
 }
 
 double median(std::vector<double> v)
@@ -95,15 +100,15 @@ int main(int argc, char** argv)
     std::printf("%d^3 pack, %zu spheres, %d steps a run, %d rounds; median MLUPS (range), CPU s per run, "
                 "STREAM triad (2 threads) before each round\n\n",
                 cells, pack.spheres.size(), steps, rounds);
-    std::printf("| walls | 1 rank x 2 threads | 2 ranks x 1 thread | ratio 2x1 / 1x2 | CPU s 1x2 / 2x1 | triad GB/s |\n");
-    std::printf("|---|---|---|---|---|---|\n");
+    std::printf("| walls | 1 rank x 2 threads | 2 ranks x 1 thread | ratio 2x1 / 1x2 | CPU s 1x2 / 2x1 | exchange share 2x1 | triad GB/s |\n");
+    std::printf("|---|---|---|---|---|---|---|\n");
     for (const char* walls : {"halfway", "cli"}) {
         writeTextFile(dir / "system/lbmDict",
                       "packing \"constant/packing.csv\"; resolution " + std::to_string(cells) +
                           "; drive bodyForce; sides periodic; flowDirection z; boundary " + walls +
                           "; precision double; tolerance 1e-30; maxSteps " + std::to_string(steps) +
                           "; checkInterval " + std::to_string(steps) + "; conduction false; writeFields false;\n");
-        std::vector<double> one, two, ratio, triad, cpuOne, cpuTwo;
+        std::vector<double> one, two, ratio, triad, cpuOne, cpuTwo, share;
         for (int r = 0; r < rounds; ++r) {
             triad.push_back(streamTriad());
             const Run a = runCase(dir, "OMP_NUM_THREADS=2 " + app.string() + " -case " + dir.string());
@@ -113,14 +118,16 @@ int main(int argc, char** argv)
             ratio.push_back(b.mlups / a.mlups);
             cpuOne.push_back(a.cpu);
             cpuTwo.push_back(b.cpu);
+            share.push_back(100 * b.exchangeShare); // percent
         }
         const auto range = [](const std::vector<double>& v) {
             return std::to_string(*std::min_element(v.begin(), v.end())).substr(0, 5) + "-" +
                    std::to_string(*std::max_element(v.begin(), v.end())).substr(0, 5);
         };
-        std::printf("| %s | %.1f (%s) | %.1f (%s) | %.3f (%s) | %.1f / %.1f | %.0f (%s) |\n", walls, median(one),
-                    range(one).c_str(), median(two), range(two).c_str(), median(ratio), range(ratio).c_str(),
-                    median(cpuOne), median(cpuTwo), median(triad), range(triad).c_str());
+        std::printf("| %s | %.1f (%s) | %.1f (%s) | %.3f (%s) | %.1f / %.1f | %.2f %% (%s) | %.0f (%s) |\n", walls,
+                    median(one), range(one).c_str(), median(two), range(two).c_str(), median(ratio),
+                    range(ratio).c_str(), median(cpuOne), median(cpuTwo), median(share), range(share).c_str(),
+                    median(triad), range(triad).c_str());
     }
     fs::remove_all(dir);
     return 0;

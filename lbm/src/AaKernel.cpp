@@ -19,6 +19,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <chrono>
 #include <array>
 #include <cmath>
 
@@ -149,6 +150,7 @@ public:
     }
 
     std::size_t nodeCount() const override { return nodes_; }
+    double exchangeSeconds() const override { return exchangeSeconds_; }
     double bytesPerNode() const override
     {
         return (static_cast<double>(19 * stride_ * sizeof(R) + plan_.bytes()) + links_.bytes()) / static_cast<double>(nodes_);
@@ -431,6 +433,7 @@ private:
     /// goes back into the border slots, which the next even step reads. Each slot is sent once.
     void exchange(bool beforeOdd)
     {
+        const auto start = std::chrono::steady_clock::now();
         R* f = f_.data();
         std::vector<comm::Transfer> transfers;
         transfers.reserve(halo_.size());
@@ -445,8 +448,10 @@ private:
             const std::vector<std::size_t>& to = beforeOdd ? h.ghost : h.border;
             for (std::size_t i = 0; i < to.size(); ++i) f[to[i]] = h.recvBuffer[i];
         }
+        exchangeSeconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     }
 
+    double exchangeSeconds_ = 0; ///< exchange(), all calls
     std::size_t nodes_;
     std::size_t stride_;
     Parameters p_;

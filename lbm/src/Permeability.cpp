@@ -466,19 +466,23 @@ void logTensor(const PermeabilityTensor& t)
 }
 
 /// The parallel layout of a run (docs/lbm.md): ranks, OpenMP threads per rank and, per rank,
-/// its fluid nodes, bytes per node and peak resident memory; gathered on every rank, meaningful
+/// its fluid nodes, bytes per node, peak resident memory, time in the steps and, of it, in
+/// exchanging populations (of the last flow run where there are several); gathered on every rank, meaningful
 /// on rank 0 (collective: every rank calls it).
 Json ranksJson(const LatticeSolution& lattice)
 {
-    const std::vector<double> mine{static_cast<double>(lattice.rankNodes), lattice.bytesPerNode, peakResidentBytes()};
+    const std::vector<double> mine{static_cast<double>(lattice.rankNodes), lattice.bytesPerNode, peakResidentBytes(),
+                                   lattice.stepSeconds, lattice.exchangeSeconds};
+    constexpr std::size_t n = 5; // values per rank
     const std::vector<double> all = comm::gather(mine);
     Json j;
     j["ranks"] = comm::size();
     j["threads"] = omp_get_max_threads();
     Json perRank = Json::array();
-    for (std::size_t r = 0; 3 * r + 2 < all.size(); ++r)
-        perRank.push_back({{"rank", r}, {"fluidNodes", static_cast<std::uint64_t>(all[3 * r])}, {"bytesPerNode", all[3 * r + 1]},
-                           {"peakResident", all[3 * r + 2]}});
+    for (std::size_t r = 0; n * r + n - 1 < all.size(); ++r)
+        perRank.push_back({{"rank", r}, {"fluidNodes", static_cast<std::uint64_t>(all[n * r])}, {"bytesPerNode", all[n * r + 1]},
+                           {"peakResident", all[n * r + 2]}, {"stepSeconds", all[n * r + 3]},
+                           {"exchangeSeconds", all[n * r + 4]}});
     j["memoryPerRank"] = perRank;
     return j;
 }

@@ -394,6 +394,8 @@ LatticeSolution solveLatticePermeability(const LatticeGeometry& input, const Sol
         }
     }
     out.wallTime = std::chrono::duration<double>(Clock::now() - start).count();
+    out.stepSeconds = stepSeconds;
+    out.exchangeSeconds = kernel->exchangeSeconds();
     out.mlups = stepSeconds > 0 ? static_cast<double>(out.fluidNodes) * (out.steps - firstStep) / stepSeconds * 1e-6 : 0;
     if (s.keepFields) { // each rank its own nodes, in cell order (ResultFiles.cpp writes them as a piece)
         kernel->fields(out.velocity, out.density);

@@ -352,7 +352,16 @@ TEST_P(ParallelEquality, RanksGiveTheSerialStepsAndPermeability)
         EXPECT_EQ(parallel["ranks"].get<int>(), ranks);
         ASSERT_EQ(parallel["memoryPerRank"].size(), static_cast<std::size_t>(ranks));
         std::uint64_t nodes = 0;
-        for (const Json& r : parallel["memoryPerRank"]) nodes += r["fluidNodes"].get<std::uint64_t>();
+        for (const Json& r : parallel["memoryPerRank"]) {
+            nodes += r["fluidNodes"].get<std::uint64_t>();
+            // Each rank's time in the steps and, of it, in the exchanges: none on one rank
+            // (no neighbours), some on several (every rank has a neighbour each step).
+            const double step = r["stepSeconds"].get<double>(), exchange = r["exchangeSeconds"].get<double>();
+            EXPECT_GT(step, 0);
+            if (ranks == 1) EXPECT_EQ(exchange, 0);
+            else EXPECT_GT(exchange, 0);
+            EXPECT_LT(exchange, step);
+        }
         EXPECT_EQ(nodes, serial["fluidNodes"].get<std::uint64_t>());
         // The fields: one fields.vti on one rank; on N a piece per rank (none for a slab in a
         // buffer) that fields.pvti lists, whose extents tile the sample and whose cells are the

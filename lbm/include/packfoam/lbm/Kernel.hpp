@@ -44,6 +44,9 @@ public:
     /// Passes over the populations in memory per two time steps (2: one per step; 1: an even
     /// and an odd half-step fused into one sweep). Set by the last advance().
     virtual int sweepsPerStepPair() const { return 2; }
+    /// Seconds this rank has spent exchanging populations with its neighbours (copying them
+    /// out and in and waiting for them), all advance() calls together; 0 on one rank.
+    virtual double exchangeSeconds() const { return 0; }
 };
 
 /// Throws InputError unless state holds 19 values for each of `nodes` nodes.

@@ -106,6 +106,8 @@ struct LatticeSolution {
     double relativeChange = 0;      ///< last relative change of k
     double wallTime = 0;            ///< [s]
     double mlups = 0;               ///< million fluid-node updates per second
+    double stepSeconds = 0;         ///< this rank's time in the time steps (exchanges included)
+    double exchangeSeconds = 0;     ///< of it, exchanging populations with other ranks (Kernel::exchangeSeconds)
     double bytesPerNode = 0;
     std::size_t fluidNodes = 0;     ///< nodes stepped, buffers included
     std::size_t rankNodes = 0;      ///< of them, this rank's (all of them on one rank); bytesPerNode is this rank's
