@@ -118,6 +118,25 @@ TEST(Solver, PressureDriveWithBuffersMeasuresOnTheSampleFaces)
     EXPECT_GT(buffered.wholeDomainPermeability, buffered.latticePermeability); // with the buffers' end layers
 }
 
+TEST(Solver, PressureDriveStartsFromTheSteadyDensityProfile)
+{
+    // At rest with the steady flow's density drop across the sample, so that the sample feels the
+    // drive from the first step. From uniform density the planes' pressure steps would take about
+    // 17 steps (10 cells at c_s) to cross the buffers; the sample's gradient after two steps would
+    // be near zero. Empty buffers (a sample not periodic along the flow) carry none of the drop;
+    // buffers that continue a periodic sample carry their share.
+    for (const bool periodic : {false, true}) {
+        const auto g = LatticeGeometry::empty({1, 6, 40}, {true, false, periodic});
+        SolverSettings s = quiet();
+        s.drive = Drive::Pressure;
+        s.buffer = 10;
+        s.maxSteps = 2;
+        s.checkInterval = 2;
+        const auto r = solveLatticePermeability(g, s);
+        EXPECT_NEAR(r.pressureGradient / s.force, 1, 0.05) << "periodic " << periodic; // the kink at the faces, two steps
+    }
+}
+
 TEST(Solver, BufferRangeAndBodyForceRefusal)
 {
     const auto g = LatticeGeometry::empty({1, 6, 8}, {true, false, true});

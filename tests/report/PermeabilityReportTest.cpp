@@ -841,6 +841,8 @@ TEST_F(PermeabilityReport, EachRunsSlowestStageIsShownAndKeptInReportJson)
             EXPECT_EQ(c["slowestStage"]["stage"], "snappyHexMesh");
             EXPECT_EQ(c["stages"].size(), 3u);
         }
-        if (c["case"] == "old") EXPECT_FALSE(c.contains("stages"));
+        if (c["case"] == "old") {
+            EXPECT_FALSE(c.contains("stages"));
+        }
     }
 }

@@ -10,30 +10,53 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
 #include <numbers>
 #include <string>
+#include <system_error>
+#include <vector>
 
 namespace packfoam::test {
 
+/// Removes, when the test program exits, every folder handed to it (a test that stops at a failed
+/// assertion leaves nothing in the temporary directory either).
+inline void removeAtExit(const std::filesystem::path& d)
+{
+    struct Folders {
+        std::vector<std::filesystem::path> paths;
+        ~Folders()
+        {
+            for (const auto& p : paths) {
+                std::error_code ignored;
+                std::filesystem::remove_all(p, ignored);
+            }
+        }
+    };
+    static Folders folders;
+    if (std::find(folders.paths.begin(), folders.paths.end(), d) == folders.paths.end()) folders.paths.push_back(d);
+}
+
 /// An empty folder in the temporary directory, named after `name` and this process (so that
-/// test programs run in parallel do not share it); emptied if it was there.
+/// test programs run in parallel do not share it); emptied if it was there, removed at exit.
 inline std::filesystem::path freshDir(const std::string& name)
 {
     const auto d = std::filesystem::temp_directory_path() / ("packfoam-" + name + "-" + std::to_string(::getpid()));
     std::filesystem::remove_all(d);
     std::filesystem::create_directories(d);
+    removeAtExit(d);
     return d;
 }
 
-/// A folder of this process named after `folder` (created, not emptied).
+/// A folder of this process named after `folder` (created, not emptied; removed at exit).
 inline std::filesystem::path scratchDir(const std::string& folder)
 {
     const auto d = std::filesystem::temp_directory_path() / ("packfoam-" + folder + "-" + std::to_string(::getpid()));
     std::filesystem::create_directories(d);
+    removeAtExit(d);
     return d;
 }
 

@@ -1,6 +1,8 @@
 // Validation of poreMesh + simpleFoam + foamPermeability on the simple cubic array at c = 0.216
 // against Zick & Homsy (1982), Table 2: k/a^2 = 0.13824. One sphere in a periodic cell, flow in
 // z by a body force, symmetry sides; backgrounds 16/24/32; errors from above, falling, GCI.
+#include "packfoam/core/AtomicFile.hpp"
+#include "packfoam/core/Error.hpp"
 #include "packfoam/core/GridConvergence.hpp"
 #include "packfoam/core/Log.hpp"
 #include "packfoam/utilities/FoamPermeability.hpp"
@@ -126,4 +128,29 @@ TEST_F(SimpleCubicFoam, DenseArrayWithinTwoPercentWithOneSurfaceLevel)
     std::cout << j["cells"] << " cells, " << j["iterations"] << " iterations, k error " << formatNumber(100 * err, 3) << " %\n";
     EXPECT_GT(err, 0);    // snapped meshes approach from above
     EXPECT_LT(err, 0.02); // within 2 % at 30 surface cells per radius
+}
+
+TEST_F(SimpleCubicFoam, AMeshingThatFailsHalfWayLeavesNoMeshForTheSolver)
+{
+    // A snappyHexMesh that fails (here its dictionary is broken after the case was written) must
+    // not leave blockMesh's background box for foamPermeability to take as the pore mesh.
+    if (!openFoamAvailable())
+        GTEST_SKIP() << "OpenFOAM's blockMesh/snappyHexMesh/checkMesh/simpleFoam are not on PATH; " << openFoamInstallHint;
+    const fs::path dir = dir_ / "broken";
+    const auto s = readPoreMeshSettings(
+        Dictionary::parse("flowDirection z; sides symmetry; background 8; surfaceLevel (0 0);", "poreMeshDict"));
+    writePoreMeshCase(dir, test::simpleCubicCell(0.216, true, 1e-3), s, defaultTemplateDir());
+    writeTextFile(dir / "system" / "snappyHexMeshDict", "FoamFile { version 2.0; format ascii; class dictionary; "
+                                                        "object snappyHexMeshDict; }\ncastellatedMesh yes;\n");
+    EXPECT_THROW(runPoreMeshing(dir), ExternalError);
+    EXPECT_TRUE(fs::exists(dir / "constant" / "polyMesh" / "owner")); // blockMesh's box is there
+    for (const std::string& e : {test::errorOf<NumericalError>([&] { runSimpleFoam(dir, 1); }),
+                                 test::errorOf<NumericalError>([&] { computeFoamPermeability(dir); })})
+        EXPECT_NE(e.find("did not finish meshing"), std::string::npos) << e;
+    EXPECT_FALSE(fs::exists(dir / "postProcessing" / "foamPermeability" / "permeability.json"));
+
+    // Writing the case again starts afresh: the old mesh and its record are gone.
+    writePoreMeshCase(dir, test::simpleCubicCell(0.216, true, 1e-3), s, defaultTemplateDir());
+    EXPECT_FALSE(fs::exists(dir / "postProcessing" / "poreMesh" / "mesh.json"));
+    EXPECT_FALSE(fs::exists(dir / "constant" / "polyMesh"));
 }

@@ -251,14 +251,15 @@ Json contactTreatmentJson(const ContactTreatment& t, const PoreMeshSettings& s, 
     return j;
 }
 
-/// Results of an earlier mesh go: time folders, processor folders, the old polyMesh and the
-/// solver's output.
+/// Results of an earlier mesh go: time folders, processor folders, the old polyMesh, the record
+/// of it (mesh.json) and the solver's output.
 void removeEarlierResults(const fs::path& caseDir)
 {
     detail::removeRunOutput(caseDir, detail::runOutputs);
     fs::remove_all(caseDir / "postProcessing" / "foamPermeability");
     fs::remove_all(caseDir / "flowCurve");
     fs::remove_all(caseDir / "constant" / "polyMesh");
+    fs::remove(caseDir / "postProcessing" / "poreMesh" / "mesh.json");
 }
 
 /// Which axes the pore-space regions connect through: cyclic sides, and the flow for bodyForce.

@@ -39,7 +39,22 @@ MeshingRuns runMeshers(const fs::path& caseDir, int ranks, int flowAxis)
         if (e.is_directory() && e.path().filename().string().rfind("processor", 0) == 0) fs::remove_all(e.path());
     writeTextFile(caseDir / "system" / "decomposeParDict", detail::decomposeParDict(ranks, flowAxis));
     runFoam(caseDir, {"decomposePar", {"-force"}, "", 1});
-    runs.snappyHexMesh = runFoam(caseDir, {"snappyHexMesh", {"-overwrite"}, "", ranks});
+    try {
+        runs.snappyHexMesh = runFoam(caseDir, {"snappyHexMesh", {"-overwrite"}, "", ranks});
+    } catch (const ExternalError& e) {
+        // OpenFOAM v1912's parallel snapping and layer addition can lose the face order of a
+        // processor boundary that meets cyclic patches (seen on a periodic bed of 277 spheres).
+        const std::string log = readTextFile(caseDir / "log.snappyHexMesh");
+        if (log.find("face ordering problem") == std::string::npos &&
+            log.find("Cannot match vectors to faces") == std::string::npos)
+            throw;
+        throw ExternalError(std::string(e.what()) + ": on " + std::to_string(ranks) +
+                            " ranks snappyHexMesh lost the order of the faces on the boundary between ranks (a "
+                            "limitation of OpenFOAM v1912's parallel snapping and layer addition next to cyclic "
+                            "patches). Mesh this case serially: poreMesh -case " + caseDir.string() +
+                            " -run without -parallel (foamPermeability -run -parallel " + std::to_string(ranks) +
+                            " can still run simpleFoam on " + std::to_string(ranks) + " ranks).");
+    }
     runFoam(caseDir, {"reconstructParMesh", {"-constant"}, "", 1});
     return runs;
 }
@@ -111,6 +126,11 @@ Json runPoreMeshing(const fs::path& caseDir, int ranks)
                                                          "checkMesh", "mpirun"}
                               : std::vector<std::string>{"blockMesh", "snappyHexMesh", "checkMesh"});
     const Json caseInfo = readJson(caseJson);
+    // Until the mesh is checked, mesh.json says it is not done: a meshing that fails or is stopped
+    // half-way leaves no mesh that foamPermeability would take for this case's.
+    writeJson(caseDir / "postProcessing" / "poreMesh" / "mesh.json",
+              Json{{"refused", "poreMesh -run did not finish meshing this case (see its log.blockMesh, "
+                               "log.snappyHexMesh and log.checkMesh)."}});
     takeFoamStages(); // only this meshing's programs below
     const MeshingRuns runs = runMeshers(caseDir, ranks, caseJsonEnum(caseInfo, "flowDirection", axisNames, caseJson));
     const auto check = runFoam(caseDir, {"checkMesh", {}, "", 1});
