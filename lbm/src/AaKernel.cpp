@@ -458,7 +458,7 @@ private:
     Parameters p_;
     aa::AlignedBuffer<R> f_;            ///< f_q - w_q of node n at [q * stride_ + n]
     Plan plan_;                         ///< the odd half-step's moves
-    aa::LinkTables<R, block> links_;    ///< CLI and Bouzidi links, density planes
+    aa::LinkTables<R, block> links_;    ///< CLI, extrapolated and Bouzidi links, density planes
     aa::Schedule<R> schedule_;          ///< chunks per thread, fused sweep's lag
     bool pending_ = false;              ///< links to close at the next gather (none before the first step or after setState)
     bool fuse_ = true;                  ///< take an even and an odd half-step in one sweep where the lattice allows
