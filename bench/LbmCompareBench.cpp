@@ -6,8 +6,11 @@
 // ratio is of two timings a few milliseconds apart. Prints, per precision and wall type, both
 // kernels' best MLUPS, the median and range of the per-round ratios (candidate / project), and
 // the largest difference between their states after the same steps (0 if the candidate
-// changes only speed). Usage: LbmCompareBench [rounds] [steps] [cells]; threads from
-// OMP_NUM_THREADS.
+// changes only speed) and both kernels' bytes per node; before the table, the CLI lattice's cut
+// links by how they are closed. Usage: LbmCompareBench [rounds] [steps] [cells]; threads from
+// OMP_NUM_THREADS. A candidate with its own, changed copy of lbm/src/aa/ beside it must rename
+// that copy's namespace (packfoam::lbm::aa): two different classes of one name in one program
+// are undefined behaviour (the linker keeps one of them for both kernels).
 #include "LbmPack.hpp"
 
 #include <algorithm>
@@ -58,10 +61,22 @@ int main(int argc, char** argv)
         return 1;
     }
     const bench::LbmPack b(cells);
-    std::printf("pack: %d^3 cells, %zu fluid nodes; %d rounds of %d steps\n\n", cells, b.lattice.nodeCount(), rounds,
+    std::printf("pack: %d^3 cells, %zu fluid nodes; %d rounds of %d steps\n", cells, b.lattice.nodeCount(), rounds,
                 steps);
+    // The CLI lattice's cut links by how the kernel closes them (LinkTables).
+    std::size_t plain = 0, relaxed = 0, extrapolated = 0, halfway = 0;
+    for (const auto& l : b.cutLattice.specialLinks()) {
+        if (l.link.kind == BoundaryLink::Kind::Central) ++(l.link.delta < cliRelaxedBelow ? relaxed : plain);
+        else if (l.link.kind == BoundaryLink::Kind::Extrapolated) ++extrapolated;
+        else if (l.link.kind == BoundaryLink::Kind::Bouzidi && !l.link.upstreamFluid) ++halfway;
+    }
+    const double nodes = static_cast<double>(b.cutLattice.nodeCount());
+    std::printf("CLI walls: %zu plain CLI links (%.3f a node), %zu under-relaxed (%.3f), %zu extrapolated (%.3f), "
+                "%zu halfway where x - c_q is solid (%.3f)\n\n",
+                plain, static_cast<double>(plain) / nodes, relaxed, static_cast<double>(relaxed) / nodes, extrapolated,
+                static_cast<double>(extrapolated) / nodes, halfway, static_cast<double>(halfway) / nodes);
     std::printf("| precision | walls | project MLUPS best | candidate MLUPS best | ratio median | ratio range | "
-                "max state difference |\n|---|---|---|---|---|---|---|\n");
+                "max state difference | bytes/node project, candidate |\n|---|---|---|---|---|---|---|---|\n");
     for (int cli = 0; cli < 2; ++cli)
         for (int single = 0; single < 2; ++single) {
             const SparseLattice& l = b.walls(cli);
@@ -87,9 +102,9 @@ int main(int argc, char** argv)
                 ratio.push_back(c / a);
             }
             std::sort(ratio.begin(), ratio.end());
-            std::printf("| %s | %s | %.1f | %.1f | %.3f | %.3f-%.3f | %.2e |\n", single ? "float" : "double",
+            std::printf("| %s | %s | %.1f | %.1f | %.3f | %.3f-%.3f | %.2e | %.1f, %.1f |\n", single ? "float" : "double",
                         cli ? "CLI" : "halfway", bestProject, bestCandidate, ratio[ratio.size() / 2], ratio.front(),
-                        ratio.back(), maxDifference(*project, *candidate));
+                        ratio.back(), maxDifference(*project, *candidate), project->bytesPerNode(), candidate->bytesPerNode());
         }
     return 0;
 }
