@@ -119,11 +119,11 @@ public:
 
     /// Closes the pending links of block k on its gathered populations (before collision):
     /// f_o(x) += b f_q(x) (CLI: s f_q(x)), and keeps the CLI links' closed f_o(x) for send()
-    /// (every CLI link's, one store each: no slower than a loop of their own for the under-relaxed
-    /// ones, docs/benchmarks.md, "The figures behind the kernel's choices"). The targets within a block are distinct and never a source, so the loops could be
-    /// SIMD; they are left scalar: the gathers and scatters within the block cost more than the
-    /// scalar loop (docs/benchmarks.md, "The figures behind the kernel's choices"). Extrapolated
-    /// links have b = 0 and nothing to close.
+    /// (every CLI link's, one store each: no slower than a loop of their own for the
+    /// under-relaxed ones). The targets within a block are distinct and never a source, so the
+    /// loops could be SIMD; they are left scalar: the gathers and scatters within the block cost
+    /// more than the scalar loop (docs/benchmarks.md, "The figures behind the kernel's choices").
+    /// Extrapolated links have b = 0 and nothing to close.
     [[gnu::always_inline]] void close(std::size_t k, R (&d)[19][Block], bool pending) const
     {
         if (!any_) return;
