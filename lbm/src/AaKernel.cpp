@@ -22,6 +22,7 @@
 #include <chrono>
 #include <array>
 #include <cmath>
+#include <stdexcept>
 
 namespace packfoam::lbm {
 
@@ -84,6 +85,15 @@ public:
         for (int q = 0; q < 19; ++q)
             for (std::size_t node = 0; node < nodes_; ++node)
                 f_.data()[q * stride_ + node] = static_cast<R>(state[q * nodes_ + node]);
+        pending_ = false;
+    }
+
+    void setAtRest(const std::vector<double>& deviation) override
+    {
+        if (deviation.size() != nodes_) throw std::logic_error("setAtRest: one density per fluid node");
+        for (int q = 0; q < 19; ++q)
+            for (std::size_t node = 0; node < nodes_; ++node)
+                f_.data()[q * stride_ + node] = static_cast<R>(D3Q19::w[q] * deviation[node]);
         pending_ = false;
     }
 

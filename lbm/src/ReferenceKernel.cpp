@@ -7,6 +7,7 @@
 #include "packfoam/lbm/Kernel.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 namespace packfoam::lbm {
 
@@ -77,6 +78,17 @@ public:
         for (int q = 0; q < 19; ++q)
             for (std::size_t c = 0; c < n; ++c)
                 if (!g_.solid[c]) f_[q * n + c] = state[at++];
+    }
+
+    void setAtRest(const std::vector<double>& deviation) override
+    {
+        if (deviation.size() != nodeCount()) throw std::logic_error("setAtRest: one density per fluid node");
+        const std::size_t n = g_.cellCount();
+        for (int q = 0; q < 19; ++q) {
+            std::size_t at = 0;
+            for (std::size_t c = 0; c < n; ++c)
+                if (!g_.solid[c]) f_[q * n + c] = D3Q19::w[q] * deviation[at++];
+        }
     }
 
     std::size_t nodeCount() const override { return g_.fluidCount(); }

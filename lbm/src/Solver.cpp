@@ -250,33 +250,31 @@ LatticeGeometry drivenGeometry(const LatticeGeometry& input, const SolverSetting
     return geometry;
 }
 
-/// The state a pressure-driven run starts from: at rest, with the density of the steady flow's
-/// Darcy-level profile between the planes (1 + drho/2 and 1 - drho/2). Empty buffers, far more
-/// permeable than the sample, carry almost none of the drop: the density is the plane's in them
-/// and linear across the sample. Buffers that continue the sample, or none, share it linearly
-/// over the whole length. From uniform density instead, the planes would send a pressure step
-/// into each end that rings between them for hundreds of steps.
-std::vector<double> restingState(const LatticeGeometry& geometry, const LatticeGeometry& input, const SolverSettings& s,
-                                 const SparseLattice* lattice, std::size_t nodes, double drho)
+/// The density deviation (rho - 1) of each node a pressure-driven run starts from, at rest: the
+/// steady flow's Darcy-level profile between the planes (1 + drho/2 and 1 - drho/2). Empty
+/// buffers, far more permeable than the sample, carry almost none of the drop: the density is the
+/// plane's in them and linear across the sample. Buffers that continue a periodic sample, or
+/// none, share it linearly over the whole length. From uniform density instead, each plane would
+/// send a pressure step into the lattice that rings between them for hundreds of steps.
+std::vector<double> restingDensity(const LatticeGeometry& geometry, const LatticeGeometry& input, const SolverSettings& s,
+                                   const SparseLattice* lattice, std::size_t nodes, double drho)
 {
     const int axis = s.flowAxis;
-    const bool emptyBuffers = s.buffer > 0 && !input.periodic[axis];
+    const bool emptyBuffers = s.buffer > 0 && !input.periodic[axis]; // as drivenGeometry's drho
     const double from = emptyBuffers ? s.buffer : 0;
     const double to = emptyBuffers ? s.buffer + input.cells[axis] : geometry.cells[axis];
-    std::vector<double> state(19 * nodes);
-    std::size_t n = 0;
-    const auto set = [&](std::size_t cell) { // node n, in the kernel's order (as SampleProbe)
+    std::vector<double> deviation;
+    deviation.reserve(nodes);
+    const auto add = [&](std::size_t cell) { // the kernel's node order, as SampleProbe's
         const double x = geometry.coordinates(cell)[axis] + 0.5;
-        const double rho = 1 + 0.5 * drho - drho * std::clamp((x - from) / (to - from), 0.0, 1.0);
-        for (int q = 0; q < 19; ++q) state[q * nodes + n] = D3Q19::w[q] * (rho - 1); // as stored: f - w
-        ++n;
+        deviation.push_back(drho * (0.5 - std::clamp((x - from) / (to - from), 0.0, 1.0)));
     };
     if (lattice)
-        for (std::size_t i = 0; i < nodes; ++i) set(static_cast<std::size_t>(lattice->cellOfNode()[i]));
+        for (std::size_t i = 0; i < nodes; ++i) add(static_cast<std::size_t>(lattice->cellOfNode()[i]));
     else
         for (std::size_t c = 0; c < geometry.cellCount(); ++c)
-            if (!geometry.solid[c]) set(c);
-    return state;
+            if (!geometry.solid[c]) add(c);
+    return deviation;
 }
 
 /// What one check measures on the stepped lattice.
@@ -448,7 +446,7 @@ LatticeSolution solveLatticePermeability(const LatticeGeometry& input, const Sol
     // Changes below a precision's rounding of k stop either rule (float keeps ~7 digits).
     const double noiseFloor = std::min(s.tolerance, s.precision == Precision::Float ? 1e-6 : 1e-13);
     ConvergenceMonitor monitor(s.stopping, s.tolerance, noiseFloor);
-    if (pressure && !s.restart) kernel->setState(restingState(geometry, input, s, lattice.get(), kernel->nodeCount(), drho));
+    if (pressure && !s.restart) kernel->setAtRest(restingDensity(geometry, input, s, lattice.get(), kernel->nodeCount(), drho));
     if (s.restart) {
         kernel->setState(s.restart->state);
         out.steps = s.restart->steps;

@@ -125,16 +125,25 @@ TEST(Solver, PressureDriveStartsFromTheSteadyDensityProfile)
     // 17 steps (10 cells at c_s) to cross the buffers; the sample's gradient after two steps would
     // be near zero. Empty buffers (a sample not periodic along the flow) carry none of the drop;
     // buffers that continue a periodic sample carry their share.
-    for (const bool periodic : {false, true}) {
-        const auto g = LatticeGeometry::empty({1, 6, 40}, {true, false, periodic});
-        SolverSettings s = quiet();
-        s.drive = Drive::Pressure;
-        s.buffer = 10;
-        s.maxSteps = 2;
-        s.checkInterval = 2;
-        const auto r = solveLatticePermeability(g, s);
-        EXPECT_NEAR(r.pressureGradient / s.force, 1, 0.05) << "periodic " << periodic; // the kink at the faces, two steps
-    }
+    // Each kernel's node order and precision.
+    for (const bool periodic : {false, true})
+        for (const auto kernel : {KernelChoice::Aa, KernelChoice::Reference})
+            for (const auto precision : {Precision::Double, Precision::Float}) {
+                if (kernel == KernelChoice::Reference && precision == Precision::Float) continue; // double only
+                const auto g = LatticeGeometry::empty({1, 6, 40}, {true, false, periodic});
+                SolverSettings s = quiet();
+                s.drive = Drive::Pressure;
+                s.buffer = 10;
+                s.maxSteps = 2;
+                s.checkInterval = 2;
+                s.kernel = kernel;
+                s.precision = precision;
+                const auto r = solveLatticePermeability(g, s);
+                // 5 %: the profile's kink at the sample's faces and two steps of flow.
+                EXPECT_NEAR(r.pressureGradient / s.force, 1, 0.05)
+                    << "periodic " << periodic << ", reference kernel " << (kernel == KernelChoice::Reference)
+                    << ", float " << (precision == Precision::Float);
+            }
 }
 
 TEST(Solver, BufferRangeAndBodyForceRefusal)

@@ -97,9 +97,11 @@ TEST(Stopping, NoiseFloorStopsAKThatNoLongerMoves)
 
 TEST(Stopping, SolverStopsWithinTheToleranceOnASlowPressureDrivenRun)
 {
-    // A pressure-driven slit 4 wide and 64 long with buffers at tau 3: the pressure settles by
-    // diffusion along the slit (diffusivity c_s^2 k / nu = 0.53), about 6 % per check. The extrapolated rule's k lies within
-    // its tolerance of the converged one; the change rule's, at the same tolerance, does not.
+    // A pressure-driven slit 4 wide and 64 long with buffers at tau 3: k approaches its converged
+    // value slowly and geometrically (from uniform density the pressure settled by diffusion along
+    // the slit, diffusivity c_s^2 k / nu = 0.53; the run now starts from the steady density profile
+    // and what is left settles as slowly). The extrapolated rule's k lies within its tolerance of
+    // the converged one; the change rule's, at the same tolerance, does not (2e-5 off).
     const auto g = LatticeGeometry::empty({1, 4, 64}, {true, false, true});
     SolverSettings s;
     s.progress = false;

@@ -22,14 +22,15 @@
 
 namespace packfoam::test {
 
-/// Removes, when the test program exits, every folder handed to it (a test that stops at a failed
-/// assertion leaves nothing in the temporary directory either).
+/// Removes, when the test program exits with every test passed, every folder handed to it; after a
+/// failure they stay, with the logs the failure messages point to.
 inline void removeAtExit(const std::filesystem::path& d)
 {
     struct Folders {
         std::vector<std::filesystem::path> paths;
         ~Folders()
         {
+            if (!::testing::UnitTest::GetInstance()->Passed()) return;
             for (const auto& p : paths) {
                 std::error_code ignored;
                 std::filesystem::remove_all(p, ignored);

@@ -144,9 +144,12 @@ TEST_F(SimpleCubicFoam, AMeshingThatFailsHalfWayLeavesNoMeshForTheSolver)
                                                         "object snappyHexMeshDict; }\ncastellatedMesh yes;\n");
     EXPECT_THROW(runPoreMeshing(dir), ExternalError);
     EXPECT_TRUE(fs::exists(dir / "constant" / "polyMesh" / "owner")); // blockMesh's box is there
-    for (const std::string& e : {test::errorOf<NumericalError>([&] { runSimpleFoam(dir, 1); }),
-                                 test::errorOf<NumericalError>([&] { computeFoamPermeability(dir); })})
+    for (const std::string& e : {test::errorOf<IoError>([&] { runSimpleFoam(dir, 1); }),
+                                 test::errorOf<IoError>([&] { computeFoamPermeability(dir); }),
+                                 test::errorOf<IoError>([&] { exportMesh(dir, "vtk"); })}) {
         EXPECT_NE(e.find("did not finish meshing"), std::string::npos) << e;
+        EXPECT_NE(e.find("-run again; or, if you have meshed the case by hand since, remove"), std::string::npos) << e;
+    }
     EXPECT_FALSE(fs::exists(dir / "postProcessing" / "foamPermeability" / "permeability.json"));
 
     // Writing the case again starts afresh: the old mesh and its record are gone.

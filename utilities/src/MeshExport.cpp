@@ -1,6 +1,7 @@
 // poreMesh -export: the mesh in metres for another code (Fluent, STAR, VTK, EnSight) through
 // OpenFOAM's converters; the solver's non-dimensional points are put back byte for byte.
 #include "CaseFiles.hpp"
+#include "SimpleFoamRuns.hpp"
 
 #include "packfoam/core/Error.hpp"
 #include "packfoam/core/Log.hpp"
@@ -85,6 +86,7 @@ std::vector<fs::path> exportMesh(const fs::path& caseDir, const std::string& for
     if (!fs::is_regular_file(caseJson))
         throw IoError("no " + caseJson.string() + ": export needs a case meshed by poreMesh; run poreMesh -run -case " +
                       caseDir.string() + " first.");
+    detail::requireAcceptedMesh(caseDir); // a refused or unfinished mesh is not exported either
     requireOpenFoam({program, "transformPoints"});
     const double lengthScale = readJson(caseJson).at("lengthScale").get<double>();
     {

@@ -44,7 +44,12 @@ MeshingRuns runMeshers(const fs::path& caseDir, int ranks, int flowAxis)
     } catch (const ExternalError& e) {
         // OpenFOAM v1912's parallel snapping and layer addition can lose the face order of a
         // processor boundary that meets cyclic patches (seen on a periodic bed of 277 spheres).
-        const std::string log = readTextFile(caseDir / "log.snappyHexMesh");
+        std::string log;
+        try {
+            log = readTextFile(caseDir / "log.snappyHexMesh");
+        } catch (const IoError&) {
+            throw e;
+        }
         if (log.find("face ordering problem") == std::string::npos &&
             log.find("Cannot match vectors to faces") == std::string::npos)
             throw;
@@ -129,8 +134,8 @@ Json runPoreMeshing(const fs::path& caseDir, int ranks)
     // Until the mesh is checked, mesh.json says it is not done: a meshing that fails or is stopped
     // half-way leaves no mesh that foamPermeability would take for this case's.
     writeJson(caseDir / "postProcessing" / "poreMesh" / "mesh.json",
-              Json{{"refused", "poreMesh -run did not finish meshing this case (see its log.blockMesh, "
-                               "log.snappyHexMesh and log.checkMesh)."}});
+              Json{{"unfinished", "poreMesh -run did not finish meshing this case (see its log.blockMesh, "
+                                  "log.snappyHexMesh and log.checkMesh)."}});
     takeFoamStages(); // only this meshing's programs below
     const MeshingRuns runs = runMeshers(caseDir, ranks, caseJsonEnum(caseInfo, "flowDirection", axisNames, caseJson));
     const auto check = runFoam(caseDir, {"checkMesh", {}, "", 1});
@@ -141,7 +146,6 @@ Json runPoreMeshing(const fs::path& caseDir, int ranks)
 
     Json r = meshReport(summary, caseInfo, runs, ranks);
     r["stages"] = stagesJson(takeFoamStages()); // blockMesh, (decomposePar,) snappyHexMesh, ..., checkMesh [s]
-    writeJson(caseDir / "postProcessing" / "poreMesh" / "mesh.json", r);
     const double porosity = r["porosity"].get<double>(), meshFraction = r["meshFluidFraction"].get<double>();
     info("poreMesh: " + std::to_string(summary.cells) + " cells; fluid fraction of the mesh " +
          formatNumber(meshFraction, 5) + " against the voxel porosity " + formatNumber(porosity, 5) + " (" +
@@ -157,6 +161,7 @@ Json runPoreMeshing(const fs::path& caseDir, int ranks)
         writeJson(caseDir / "postProcessing" / "poreMesh" / "mesh.json", refused);
         throw;
     }
+    writeJson(caseDir / "postProcessing" / "poreMesh" / "mesh.json", r); // accepted: replaces "unfinished"
     return r;
 }
 

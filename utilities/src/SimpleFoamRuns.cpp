@@ -29,6 +29,11 @@ void requireAcceptedMesh(const fs::path& caseDir)
     const fs::path meshJson = caseDir / "postProcessing" / "poreMesh" / "mesh.json";
     if (!fs::is_regular_file(meshJson)) return;
     const Json mesh = readJson(meshJson);
+    if (const auto it = mesh.find("unfinished"); it != mesh.end())
+        throw IoError((caseDir / "constant" / "polyMesh").string() + " is not a finished pore mesh: " +
+                      it->get<std::string>() + " Run poreMesh -case " + caseDir.string() +
+                      " -run again; or, if you have meshed the case by hand since, remove " + meshJson.string() +
+                      " first.");
     if (const auto it = mesh.find("refused"); it != mesh.end())
         throw NumericalError("poreMesh refused the mesh in " + (caseDir / "constant" / "polyMesh").string() + " (" +
                              meshJson.string() + "): " + it->get<std::string>() +

@@ -12,6 +12,8 @@ namespace packfoam::utilities::detail {
 
 /// NumericalError for a mesh poreMesh refused (mesh.json's `refused`: the fluid it lost, its
 /// regions, checkMesh): it is kept for inspection only, k on it would not be the pore space's.
+/// IoError for a meshing that did not finish (mesh.json's `unfinished`, written when poreMesh
+/// -run starts and replaced when the mesh is checked). No mesh.json: a case meshed by hand.
 void requireAcceptedMesh(const std::filesystem::path& caseDir);
 
 /// The pressure side of Darcy's law, in mesh units.

@@ -38,6 +38,9 @@ public:
     virtual std::vector<double> state() const = 0;
     /// Restores a state() of a kernel on the same lattice; InputError if its size differs.
     virtual void setState(const std::vector<double>& state) = 0;
+    /// Every fluid node at rest with density 1 + deviation[node] (nodes in cell order, as
+    /// state()): f_q - w_q = w_q deviation. The start of a pressure-driven run, at 8 B a node.
+    virtual void setAtRest(const std::vector<double>& deviation) = 0;
     virtual std::size_t nodeCount() const = 0;
     /// Bytes of memory per fluid node (populations, neighbour slots and padding).
     virtual double bytesPerNode() const = 0;
