@@ -37,10 +37,13 @@ StopCheck ConvergenceMonitor::add(double k)
     const double r0 = d1 / d0, r1 = d2 / d1, r2 = d3 / d2;
     const double high = std::max({r0, r1, r2});
     // All three ratios positive (no oscillation), no faster than maxRate, the last two agreeing
-    // to a tenth of 1 - r (one mode dominating), and the ratio's growth not speeding up (a slower
-    // mode emerging from under a faster one); NaN ratios (a zero change) fail every comparison.
+    // to a tenth of 1 - r (one mode dominating), the ratio's growth not speeding up (a slower
+    // mode emerging from under a faster one), and no ratio falling by more than a fifth (decay
+    // faster than geometric: a wave or a mode of the other sign cancelling the change for a
+    // check or two, as the last pressure waves of a 96^3 pack did at tolerance 1e-5); NaN ratios
+    // (a zero change) fail every comparison.
     if (!(r0 > 0 && r1 > 0 && r2 > 0 && high <= maxRate && std::abs(r2 - r1) <= 0.1 * (1 - high) &&
-          r2 - r1 <= std::max(0.0, r1 - r0) + 0.01 * (1 - high))) {
+          r2 - r1 <= std::max(0.0, r1 - r0) + 0.01 * (1 - high) && r1 >= 0.8 * r0 && r2 >= 0.8 * r1)) {
         // Not steady (waves, modes crossing): the changes' magnitudes bound what is to come if
         // they keep shrinking by at most the largest |ratio| of the three; trusted only with
         // unsteadyMargin to spare.

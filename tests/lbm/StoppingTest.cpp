@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <functional>
+#include <vector>
 
 using namespace packfoam;
 using namespace packfoam::lbm;
@@ -76,6 +77,27 @@ TEST(Stopping, ExtrapolatedRuleNeverStopsWhileKOscillates)
     const Stop s = stopOf(StoppingRule::Extrapolated, 1e-6, k, 1);
     if (s.check >= 0) {
         EXPECT_LT(s.error, 1e-6);
+    }
+}
+
+TEST(Stopping, ExtrapolatedRuleDistrustsDecayFasterThanGeometric)
+{
+    // k every 100 steps on a pressure-driven polydisperse pack at 96^3 started from the steady
+    // density profile (docs/benchmarks.md, "Steps to a converged k"): at step 600 the last
+    // pressure waves cancel the change for one check, so the ratios of the changes fall (0.24,
+    // 0.11, 0.056) and a geometric fit promised 1.7e-6 while k was 9.1e-5 off. The rule must not
+    // stop there at tolerance 1e-5 (nor anywhere with k further off than its tolerance).
+    const std::vector<double> record{2.27564832288, 2.49993618655, 2.55025010892, 2.56249059733, 2.56380242656,
+                                     2.56387586283, 2.56401537928, 2.56409405853, 2.56410836514, 2.5641080487,
+                                     2.56410809745, 2.56410845989, 2.56410853328, 2.56410848317, 2.56410844651,
+                                     2.56410843192};
+    const double final = 2.564108432; // the run's own end at tolerance 1e-8
+    for (const double tolerance : {1e-3, 1e-4, 1e-5}) {
+        const auto k = [&](long n) { return record[static_cast<std::size_t>(n)]; };
+        const Stop s = stopOf(StoppingRule::Extrapolated, tolerance, k, final, static_cast<long>(record.size()));
+        if (s.check >= 0) {
+            EXPECT_LT(s.error, tolerance) << "tolerance " << tolerance << ", stopped at check " << s.check;
+        }
     }
 }
 
