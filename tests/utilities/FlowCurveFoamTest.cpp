@@ -19,6 +19,7 @@
 
 #include <filesystem>
 #include <iostream>
+#include <vector>
 
 using namespace packfoam;
 using namespace packfoam::utilities;
@@ -79,4 +80,32 @@ TEST_F(FlowCurveFoam, SimpleCubicArrayFromCreepingFlowToReynolds50)
     const Json again = computeFoamPermeability(dir);
     EXPECT_DOUBLE_EQ(again.at("permeability").get<double>(), j.at("permeability").get<double>());
     EXPECT_EQ(again.at("flowCurve").at("reynolds").size(), 4u);
+}
+
+TEST_F(FlowCurveFoam, OnTwoRanksWithCyclicSidesAsOnOne)
+{
+    // In parallel the flow curve decomposes its own folder, whose only state is the creeping run's
+    // last (not time 0), and a case with cyclic sides keeps the side pair across the slabs on one
+    // rank (else the pair has no faces and its flow-rate function object stops simpleFoam).
+    if (!openFoamAvailable())
+        GTEST_SKIP() << "OpenFOAM's blockMesh/snappyHexMesh/checkMesh/simpleFoam are not on PATH; " << openFoamInstallHint;
+    std::vector<Json> runs;
+    for (const int ranks : {1, 2}) {
+        const fs::path dir = dir_ / ("ranks" + std::to_string(ranks));
+        const auto s = readPoreMeshSettings(Dictionary::parse(
+            "sides cyclic; drive bodyForce; background 12; surfaceLevel (1 1); reynolds (1);", "poreMeshDict"));
+        writePoreMeshCase(dir, test::simpleCubicCell(0.216, true), s, defaultTemplateDir());
+        runPoreMeshing(dir, 1);
+        FoamPermeabilityOptions options;
+        options.caseOptions.caseDir = dir;
+        options.run = true;
+        options.parallel = ranks;
+        foamPermeability(options);
+        runs.push_back(readJson(dir / "postProcessing" / "foamPermeability" / "permeability.json"));
+    }
+    const auto serial = runs[0].at("flowCurve").at("apparentPermeability").get<std::vector<double>>();
+    const auto parallel = runs[1].at("flowCurve").at("apparentPermeability").get<std::vector<double>>();
+    ASSERT_EQ(parallel.size(), 2u);
+    for (const bool c : runs[1].at("flowCurve").at("converged").get<std::vector<bool>>()) EXPECT_TRUE(c);
+    for (std::size_t i = 0; i < 2; ++i) EXPECT_NEAR(parallel[i] / serial[i], 1, 1e-3) << i;
 }

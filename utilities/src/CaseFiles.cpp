@@ -195,15 +195,21 @@ std::string fvOptions(const CaseGeometry& g, const PoreMeshSettings& s)
     return o.str();
 }
 
-std::string decomposeParDict(int ranks, int flowAxis)
+std::string decomposeParDict(int ranks, int flowAxis, bool cyclicSides)
 {
+    const int axis = sideAxes(flowAxis)[0];
     std::array<int, 3> n{1, 1, 1};
-    n[sideAxes(flowAxis)[0]] = ranks;
+    n[axis] = ranks;
     std::ostringstream o;
     o << header("system", "decomposeParDict");
     o << "// Geometric decomposition (scotch, metis and kahip are stubs in Debian's v1912).\n"
       << "numberOfSubdomains " << ranks << ";\n\nmethod          simple;\n\ncoeffs\n{\n    n               ("
       << n[0] << ' ' << n[1] << ' ' << n[2] << ");\n    delta           0.001;\n}\n";
+    if (cyclicSides)
+        // The slabs would put the two halves of this cyclic pair on different ranks, which leaves
+        // the pair without faces (its flow rate's function object then stops simpleFoam).
+        o << "\n// Keep each face of the cyclic side pair across the slabs on one rank with its partner.\n"
+          << "preservePatches (side" << axisName(axis) << "Low side" << axisName(axis) << "High);\n";
     return o.str();
 }
 

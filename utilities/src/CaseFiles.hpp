@@ -39,8 +39,9 @@ inline constexpr std::initializer_list<const char*> runOutputs = {
 std::string sideFlowRateName(int axis);
 /// constant/fvOptions: the uniform body force of drive bodyForce.
 std::string fvOptions(const CaseGeometry& g, const PoreMeshSettings& s);
-/// system/decomposeParDict: method simple, `ranks` slabs along the first axis across the flow.
-std::string decomposeParDict(int ranks, int flowAxis);
+/// system/decomposeParDict: method simple, `ranks` slabs along the first axis across the flow;
+/// with cyclic sides, that axis's side pair preserved on one rank (preservePatches).
+std::string decomposeParDict(int ranks, int flowAxis, bool cyclicSides);
 
 /// Removes what a run left in the case: the time folders after 0, the processor folders and
 /// postProcessing/<name> of each of `outputs`.

@@ -229,8 +229,10 @@ Json runFlowCurve(const fs::path& caseDir, int ranks, const Json& creeping)
     run.dir = setUpFlowCurveCase(caseDir);
     run.base = driveFiles(c, run.caseJson);
     if (ranks > 1) {
-        writeTextFile(run.dir / "system" / "decomposeParDict", detail::decomposeParDict(ranks, run.base.s.flowAxis));
-        runFoam(run.dir, {"decomposePar", {"-force"}, "", 1});
+        writeTextFile(run.dir / "system" / "decomposeParDict", detail::decomposeParDict(ranks, run.base.s.flowAxis, caseJsonEnum(c, "sides", sidesNames, run.caseJson) == Sides::cyclic));
+        // The creeping run's last state, the only time folder here (decomposePar alone would
+        // take the controlDict's startTime 0, which flowCurve/ does not have).
+        runFoam(run.dir, {"decomposePar", {"-force", "-latestTime"}, "", 1});
     }
     const double ergun = ergunInertialCoefficient(porosity, run.d); // until two points fit their own
     double wall = 0;

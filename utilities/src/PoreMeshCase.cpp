@@ -294,7 +294,7 @@ void writeDictionaries(const fs::path& caseDir, const CaseGeometry& g, const Por
 {
     writeTextFile(caseDir / "system" / "poreMeshParameters", detail::poreMeshParameters(g, s));
     writeTextFile(caseDir / "system" / "driveSettings", detail::driveSettings(g, s));
-    writeTextFile(caseDir / "system" / "decomposeParDict", detail::decomposeParDict(std::max(ranks, 2), s.flowAxis));
+    writeTextFile(caseDir / "system" / "decomposeParDict", detail::decomposeParDict(std::max(ranks, 2), s.flowAxis, s.sides == Sides::cyclic));
     writeOrRemove(caseDir / "system" / "packingFaces", s.buffer > 0, [&] { return detail::packingFaces(g, s); });
     writeOrRemove(caseDir / "system" / "sideFlowRates", s.sides == Sides::cyclic, [&] { return detail::sideFlowRates(s); });
     writeOrRemove(caseDir / "constant" / "fvOptions", g.drive == Drive::bodyForce, [&] { return detail::fvOptions(g, s); });

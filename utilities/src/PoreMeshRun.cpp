@@ -37,7 +37,8 @@ MeshingRuns runMeshers(const fs::path& caseDir, int ranks, int flowAxis)
     }
     for (const auto& e : fs::directory_iterator(caseDir))
         if (e.is_directory() && e.path().filename().string().rfind("processor", 0) == 0) fs::remove_all(e.path());
-    writeTextFile(caseDir / "system" / "decomposeParDict", detail::decomposeParDict(ranks, flowAxis));
+    // No preservePatches here: snappyHexMesh fails on cyclic cases in parallel with or without it.
+    writeTextFile(caseDir / "system" / "decomposeParDict", detail::decomposeParDict(ranks, flowAxis, false));
     runFoam(caseDir, {"decomposePar", {"-force"}, "", 1});
     try {
         runs.snappyHexMesh = runFoam(caseDir, {"snappyHexMesh", {"-overwrite"}, "", ranks});

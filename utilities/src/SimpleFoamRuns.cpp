@@ -80,8 +80,10 @@ namespace {
 void writeSolverDecomposition(const fs::path& caseDir, int ranks)
 {
     const fs::path caseJson = caseDir / "postProcessing" / "poreMesh" / "case.json";
-    const int flowAxis = caseJsonEnum(readJson(caseJson), "flowDirection", axisNames, caseJson);
-    writeTextFile(caseDir / "system" / "decomposeParDict", detail::decomposeParDict(ranks, flowAxis));
+    const Json c = readJson(caseJson);
+    const int flowAxis = caseJsonEnum(c, "flowDirection", axisNames, caseJson);
+    const bool cyclicSides = caseJsonEnum(c, "sides", sidesNames, caseJson) == Sides::cyclic;
+    writeTextFile(caseDir / "system" / "decomposeParDict", detail::decomposeParDict(ranks, flowAxis, cyclicSides));
 }
 
 /// system/continueRun (included by controlDict): the next pass starts from the last written
