@@ -19,6 +19,7 @@
 
 #include <filesystem>
 #include <iostream>
+#include <string>
 #include <vector>
 
 using namespace packfoam;
@@ -28,21 +29,32 @@ namespace fs = std::filesystem;
 /// A case folder per test, removed after it.
 using FlowCurveFoam = test::CaseFolderTest;
 
-TEST_F(FlowCurveFoam, SimpleCubicArrayFromCreepingFlowToReynolds50)
+namespace {
+
+/// The simple cubic cell (c = 0.216, cyclic sides, body force, background 12) meshed serially and
+/// run by foamPermeability -run on `ranks` ranks with `reynolds`; its permeability.json.
+Json runSimpleCubicCurve(const fs::path& dir, const std::string& reynolds, int ranks)
 {
-    if (!openFoamAvailable())
-        GTEST_SKIP() << "OpenFOAM's blockMesh/snappyHexMesh/checkMesh/simpleFoam are not on PATH; " << openFoamInstallHint;
-    const fs::path& dir = dir_;
     const auto s = readPoreMeshSettings(Dictionary::parse(
-        "sides cyclic; drive bodyForce; background 12; surfaceLevel (1 1); reynolds (1 10 50);", "poreMeshDict"));
+        "sides cyclic; drive bodyForce; background 12; surfaceLevel (1 1); reynolds " + reynolds + ";", "poreMeshDict"));
     writePoreMeshCase(dir, test::simpleCubicCell(0.216, true), s, defaultTemplateDir());
     runPoreMeshing(dir, 1);
     FoamPermeabilityOptions options;
     options.caseOptions.caseDir = dir;
     options.run = true;
+    options.parallel = ranks;
     foamPermeability(options);
+    return readJson(dir / "postProcessing" / "foamPermeability" / "permeability.json");
+}
 
-    const Json j = readJson(dir / "postProcessing" / "foamPermeability" / "permeability.json");
+} // namespace
+
+TEST_F(FlowCurveFoam, SimpleCubicArrayFromCreepingFlowToReynolds50)
+{
+    if (!openFoamAvailable())
+        GTEST_SKIP() << "OpenFOAM's blockMesh/snappyHexMesh/checkMesh/simpleFoam are not on PATH; " << openFoamInstallHint;
+    const fs::path& dir = dir_;
+    const Json j = runSimpleCubicCurve(dir, "(1 10 50)", 1);
     const Json& curve = j.at("flowCurve");
     const auto re = curve.at("reynolds").get<std::vector<double>>();
     const auto target = curve.at("targetReynolds").get<std::vector<double>>();
@@ -91,17 +103,7 @@ TEST_F(FlowCurveFoam, OnTwoRanksWithCyclicSidesAsOnOne)
         GTEST_SKIP() << "OpenFOAM's blockMesh/snappyHexMesh/checkMesh/simpleFoam are not on PATH; " << openFoamInstallHint;
     std::vector<Json> runs;
     for (const int ranks : {1, 2}) {
-        const fs::path dir = dir_ / ("ranks" + std::to_string(ranks));
-        const auto s = readPoreMeshSettings(Dictionary::parse(
-            "sides cyclic; drive bodyForce; background 12; surfaceLevel (1 1); reynolds (1);", "poreMeshDict"));
-        writePoreMeshCase(dir, test::simpleCubicCell(0.216, true), s, defaultTemplateDir());
-        runPoreMeshing(dir, 1);
-        FoamPermeabilityOptions options;
-        options.caseOptions.caseDir = dir;
-        options.run = true;
-        options.parallel = ranks;
-        foamPermeability(options);
-        runs.push_back(readJson(dir / "postProcessing" / "foamPermeability" / "permeability.json"));
+        runs.push_back(runSimpleCubicCurve(dir_ / ("ranks" + std::to_string(ranks)), "(1)", ranks));
     }
     const auto serial = runs[0].at("flowCurve").at("apparentPermeability").get<std::vector<double>>();
     const auto parallel = runs[1].at("flowCurve").at("apparentPermeability").get<std::vector<double>>();
